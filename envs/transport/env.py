@@ -1,0 +1,456 @@
+"""The PettingZoo ParallelEnv (spaces, observations, reward, episode end). See ``TransportEnv``."""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+from collections.abc import Mapping
+
+import numpy as np
+from gymnasium import spaces
+from gymnasium.utils import EzPickle, seeding
+from pettingzoo import ParallelEnv
+
+from .observation import ObservationParams, RangeSensor, agent_layout, perimeter_points, state_layout
+from .params import PAPER_ROBOT, RobotParams
+from .scenario import Scenario, load_scenario, random_scenario
+from .snapshot import Snapshot, frozen_array
+from .world import PhysicsParams, World
+
+AGENTS = ("robot_0", "robot_1", "robot_2")
+ACTION_MODES = ("torque", "velocity")
+
+
+@dataclasses.dataclass(frozen=True)
+class RewardWeights:
+    """Weights of the shared team reward (each term is reported in ``infos[a]["reward_terms"]``)."""
+
+    progress: float = 10.0
+    """Per metre the object's centroid gets closer to the goal (potential-based shaping with
+    potential -distance and discount 1, so it cannot change the optimal policy) [1/m]."""
+    success: float = 10.0
+    """Once, on the step the object reaches the goal."""
+    contact: float = 0.1
+    """Per step, per (robot or object) x (obstacle or wall) shape pair in contact."""
+    effort: float = 0.01
+    """Per step, times the mean over robots of |action|^2 (actions in [-1, 1]^2, so at most 2)."""
+
+    def __post_init__(self) -> None:
+        for field in dataclasses.fields(self):
+            value = getattr(self, field.name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
+                raise ValueError(f"RewardWeights.{field.name} must be finite and >= 0, got {value!r}")
+
+
+DEFAULT_MAX_CYCLES = 4000
+"""400 s at dt = 0.1 s. A careful expert at the paper's 0.08 m/s limit, cruising at 0.8 of it
+(0.064 m/s), covers 6.4 m per 100 s: the longest random-scenario approach plus transport in a
+6 m x 6 m arena is about 2 x 8 m, i.e. about 250 s plus in-place turns (0.62 rad/s) and
+re-forming. 400 s leaves a 1.5x margin; the paper's own run took 99 s."""
+
+
+class TransportEnv(ParallelEnv, EzPickle):
+    """Three differential-drive robots transport a convex or concave object to a goal.
+
+    ## Description
+    A top-down pymunk world (gravity 0) built from the paper "Multiple robots motion control to
+    transport an object" (Dai, Qian, Lee, Filomat 2018). Three nonholonomic robots (circles of
+    radius ``RobotParams.radius``, 0.15 m), driven by wheel torques with the paper's dynamics
+    (Eq. 3) and a traction-bounded no-slip constraint (Eq. 1), must push/cage a polygon object
+    (convex or concave, with Coulomb ground friction) so that its centroid reaches the goal,
+    around static obstacles, inside walls. See ``envs/transport/world.py`` for the physics.
+
+    ## Agents
+    ``robot_0`` (the leader, the scenario's first robot), ``robot_1``, ``robot_2``. All agents
+    have identical spaces, so one policy can serve all three.
+
+    ## Action Space
+    ``Box(-1, 1, (2,), float32)`` per agent. Finite actions outside [-1, 1] are clipped.
+    * ``action_mode="torque"``: (right, left) wheel torques, scaled to +-``tau_max`` [N m].
+    * ``action_mode="velocity"``: (v, omega) set-points scaled to +-``v_max`` [m/s] and
+      +-``omega_max`` [rad/s] (the paper's 0.08 m/s, 0.62 rad/s), realised by the robot's
+      firmware velocity servo (first-order, time constant 50 ms, torque-saturated; see
+      ``World.step``).
+    NaN/inf actions, wrong shapes, unknown or missing agents raise (see ``step``).
+
+    ## Observation Space
+    An egocentric float32 vector per agent (robot frame: x forward, y to the left), always finite
+    and inside its Box (values are clipped to the bounds). With the default
+    ``ObservationParams`` it has 71 entries; ``env.observation_layout`` slices it by name
+    (``env.observation_layout.get(obs, "ranges")``) and ``.table()`` prints this table:
+
+    | index | name | unit | low | high | description |
+    |---|---|---|---|---|---|
+    | 0-1 | own_velocity | m/s, rad/s | [-2, -10] | [2, 10] | own forward speed v and yaw rate omega |
+    | 2-3 | object_position | m | -12 | 12 | object centroid in the robot frame |
+    | 4-5 | object_heading | - | -1 | 1 | cos, sin of (object rotation - robot heading) |
+    | 6-8 | object_velocity | m/s, m/s, rad/s | [-2, -2, -10] | [2, 2, 10] | object centroid velocity in the robot frame, and its yaw rate |
+    | 9-40 | object_shape | m | -12 | 12 | 16 object boundary points (x0, y0, x1, y1, ...) in the robot frame |
+    | 41-42 | goal_from_object | m | -12 | 12 | goal minus object centroid, in the robot frame |
+    | 43-54 | other_robots | m, -, m/s, rad/s | [-12, -12, -1, -1, -2, -10, ...] | [12, 12, 1, 1, 2, 10, ...] | robots i+1, i+2 (mod 3): x, y in the robot frame, cos, sin of the relative heading, v, omega |
+    | 55-57 | role | - | 0 | 1 | one-hot: leader (robot_0), follower 1, follower 2 |
+    | 58-69 | ranges | m | 0 | 1 | free range from the body's edge to the nearest obstacle or wall, ray k at heading + 2 pi k / 12 |
+    | 70 | time_fraction | - | 0 | 1 | elapsed steps / max_cycles |
+
+    ``state()`` / ``state_space`` give a 60-entry world-frame global state for centralised
+    critics (``env.state_layout``): robots (x, y, cos, sin, v, omega) x 3, object (x, y, cos,
+    sin, vx, vy, omega), 16 boundary points, goal, time fraction.
+
+    ## Rewards
+    One shared team reward, the same for every agent, with weights ``RewardWeights``:
+    progress (potential-based: weight x decrease of the centroid's distance to the goal),
+    success bonus, minus contact (robot or object touching an obstacle or wall) and minus
+    control effort. ``infos[a]["reward_terms"]`` holds each signed term and their sum.
+
+    ## Starting State
+    The scenario's robot poses, the object at rest at its vertices. ``scenario="random"`` draws
+    a new solvable scenario on every reset from the env's ``np_random``.
+
+    ## Episode End
+    * Termination (all agents, ``infos[a]["is_success"] = True``): the object's centroid is
+      within ``goal_tolerance`` of the goal.
+    * Truncation (all agents): ``max_cycles`` steps (default 4000 = 400 s, see
+      ``DEFAULT_MAX_CYCLES``).
+
+    ## Privileged access
+    ``env.unwrapped.snapshot()`` returns a read-only ``Snapshot`` of world-frame robot poses and
+    velocities, the object's pose, velocity and vertices, obstacles, arena, goal, robot
+    parameters and time: the one interface scripted policies (the expert) use.
+
+    ## Arguments
+    ```python
+    from envs import transport_v0
+    env = transport_v0.parallel_env(scenario="paper_concave", action_mode="torque", render_mode=None)
+    obs, infos = env.reset(seed=0)
+    obs, rewards, terminations, truncations, infos = env.step(
+        {a: env.action_space(a).sample() for a in env.agents})
+    ```
+    * ``scenario``: a built-in name (``"paper_convex"``, ``"paper_concave"``, ``"random"``), a
+      path to a YAML file, or a dict in the schema of ``envs/transport/scenario.py``.
+    * ``action_mode``: ``"torque"`` (default) or ``"velocity"``.
+    * ``render_mode``: ``None``, ``"human"`` or ``"rgb_array"`` (pygame-ce, imported lazily).
+    * ``max_cycles``: truncation step count.
+    * ``robot``, ``physics``, ``observation``, ``reward``: parameter dataclasses.
+    Unknown keyword arguments raise ``TypeError``.
+
+    ## Seeding
+    All randomness comes from ``self.np_random``, seeded by ``reset(seed=...)``. The same seed
+    and actions give bitwise-identical observations and rewards. Pickling (EzPickle) stores the
+    constructor arguments: an unpickled env is a fresh env, identical after the same reset.
+
+    ## Version History
+    * v0: initial release.
+    """
+
+    metadata = {
+        "name": "transport_v0",
+        "render_modes": ["human", "rgb_array"],
+        "is_parallelizable": True,
+        "render_fps": 10,
+    }
+
+    def __init__(
+        self,
+        scenario: str | Mapping = "paper_concave",
+        action_mode: str = "torque",
+        render_mode: str | None = None,
+        max_cycles: int = DEFAULT_MAX_CYCLES,
+        robot: RobotParams = PAPER_ROBOT,
+        physics: PhysicsParams = PhysicsParams(),
+        observation: ObservationParams = ObservationParams(),
+        reward: RewardWeights = RewardWeights(),
+    ):
+        EzPickle.__init__(self, scenario=scenario, action_mode=action_mode, render_mode=render_mode,
+                          max_cycles=max_cycles, robot=robot, physics=physics, observation=observation,
+                          reward=reward)
+        if action_mode not in ACTION_MODES:
+            raise ValueError(f"action_mode must be one of {ACTION_MODES}, got {action_mode!r}")
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, got {render_mode!r}")
+        if not (isinstance(max_cycles, (int, np.integer)) and max_cycles >= 1):
+            raise ValueError(f"max_cycles must be a positive integer, got {max_cycles!r}")
+        for name, value, cls in (("robot", robot, RobotParams), ("physics", physics, PhysicsParams),
+                                 ("observation", observation, ObservationParams), ("reward", reward, RewardWeights)):
+            if not isinstance(value, cls):
+                raise TypeError(f"{name} must be a {cls.__name__}, got {type(value).__name__}")
+        self.action_mode = action_mode
+        self.render_mode = render_mode
+        self.max_cycles = int(max_cycles)
+        self.robot = robot
+        self.physics = physics
+        self.obs_params = observation
+        self.reward_weights = reward
+        self.scenario_spec = scenario
+        self.random_scenarios = isinstance(scenario, str) and scenario == "random"
+        # A fixed scenario is loaded (and validated) once, here.
+        self._fixed_scenario = None if self.random_scenarios else load_scenario(scenario, robot_radius=robot.radius)
+        self.possible_agents = list(AGENTS)
+        self.agents: list[str] = []
+        self.observation_layout = agent_layout(observation)
+        self.state_layout = state_layout(observation)
+        self._obs_space = spaces.Box(self.observation_layout.low, self.observation_layout.high, dtype=np.float32)
+        self.state_space = spaces.Box(self.state_layout.low, self.state_layout.high, dtype=np.float32)
+        self._action_spaces = {a: spaces.Box(-1.0, 1.0, (2,), dtype=np.float32) for a in AGENTS}
+        self._observation_spaces = {a: self._obs_space for a in AGENTS}
+        self._init_observation_buffers()
+        if action_mode == "torque":
+            self._action_scale = np.array([robot.tau_max, robot.tau_max])
+        else:
+            self._action_scale = np.array([robot.v_max, robot.omega_max])
+        self.world: World | None = None
+        self.scenario: Scenario | None = None
+        self._renderer = None
+        self._np_random = None
+        self._needs_reset = True
+
+    # ------------------------------------------------------------------ spaces
+    @functools.lru_cache(maxsize=None)
+    def observation_space(self, agent: str) -> spaces.Box:
+        return self._observation_spaces[agent]
+
+    @functools.lru_cache(maxsize=None)
+    def action_space(self, agent: str) -> spaces.Box:
+        return self._action_spaces[agent]
+
+    @property
+    def np_random(self) -> np.random.Generator:
+        """The env's generator, seeded by ``reset(seed=...)``."""
+        if self._np_random is None:
+            self._np_random, _ = seeding.np_random()
+        return self._np_random
+
+    # ------------------------------------------------------------------ reset / step
+    def reset(self, seed: int | None = None, options: dict | None = None):
+        if seed is not None:
+            self._np_random, _ = seeding.np_random(seed)
+        scenario = random_scenario(self.np_random, robot_radius=self.robot.radius) if self.random_scenarios \
+            else self._fixed_scenario
+        self.scenario = scenario
+        self.world = World(scenario, self.robot, self.physics)
+        self._goal = np.array(scenario.goal, dtype=float)
+        self._sensor = RangeSensor(scenario, self.robot.radius, self.obs_params)
+        self._shape_local = perimeter_points(self.world.object_local_vertices, self.obs_params.n_shape_points)
+        self.agents = list(self.possible_agents)
+        self._needs_reset = False
+        self._steps = 0
+        self._read_world()
+        self._distance = self._goal_distance()
+        self._trail: list[np.ndarray] = []
+        if self._renderer is not None:
+            self._renderer.reset(self)
+        observations = self._observations()
+        infos = {a: {"is_success": False, "collisions": 0} for a in self.agents}
+        return observations, infos
+
+    def step(self, actions: Mapping):
+        """Apply one joint action (one physics advance of ``control_dt`` for all robots).
+
+        Raises (before anything changes, so the env is exactly as it was):
+            RuntimeError: before ``reset()``, or after the episode has ended.
+            KeyError: an unknown agent, or a live agent missing from ``actions``.
+            ValueError: an action with a wrong shape, or NaN/inf entries (the message names the
+                agent).
+        """
+        if self._needs_reset or self.world is None:
+            raise RuntimeError("step() called before reset(): call env.reset() first")
+        if not self.agents:
+            raise RuntimeError("step() called after the episode ended (all agents are done): call env.reset()")
+        command = self._validate_actions(actions)
+        world = self.world
+        world.step(command * self._action_scale, velocity_mode=self.action_mode == "velocity")
+        self._steps += 1
+        self._read_world()
+        distance = self._goal_distance()
+        success = distance <= self.scenario.goal_tolerance
+        w = self.reward_weights
+        terms = {
+            "progress": w.progress * (self._distance - distance),
+            "success": w.success if success else 0.0,
+            "contact": -w.contact * len(world.contact_pairs),
+            "effort": -w.effort * float((command * command).sum()) / 3.0,
+        }
+        terms["total"] = terms["progress"] + terms["success"] + terms["contact"] + terms["effort"]
+        self._distance = distance
+        truncated = self._steps >= self.max_cycles and not success
+        observations = self._observations()
+        agents = self.agents
+        rewards = {a: terms["total"] for a in agents}
+        terminations = {a: bool(success) for a in agents}
+        truncations = {a: bool(truncated) for a in agents}
+        infos = {a: {"is_success": bool(success), "reward_terms": dict(terms),
+                     "contacts": len(world.contact_pairs), "collisions": world.collision_count}
+                 for a in agents}
+        if self.render_mode is not None:
+            self._trail.append(np.vstack([self._poses[:, :2], self._object_pose[:2]]))
+        if success or truncated:
+            self.agents = []
+        if self.render_mode == "human":
+            self.render()
+        return observations, rewards, terminations, truncations, infos
+
+    def _validate_actions(self, actions: Mapping) -> np.ndarray:
+        """(3, 2) clipped actions, or an error naming the agent and the problem."""
+        if not isinstance(actions, Mapping):
+            raise TypeError(f"actions must be a dict agent -> action, got {type(actions).__name__}")
+        if len(actions) == 3:  # fast path: all three agents, well-formed actions
+            try:
+                command = np.array([actions["robot_0"], actions["robot_1"], actions["robot_2"]], dtype=float)
+            except (KeyError, TypeError, ValueError):
+                command = None
+            if command is not None and command.shape == (3, 2) and np.isfinite(command).all():
+                return np.clip(command, -1.0, 1.0)
+        for agent in actions:
+            if agent not in self.possible_agents:
+                raise KeyError(f"unknown agent {agent!r}; agents are {self.agents}")
+        command = np.empty((3, 2))
+        for i, agent in enumerate(self.possible_agents):
+            if agent not in actions:
+                raise KeyError(f"no action for live agent {agent!r}: every live agent must act each step")
+            try:
+                a = np.asarray(actions[agent], dtype=float)
+            except (TypeError, ValueError) as exc:
+                raise ValueError(f"{agent}: action is not a numeric array ({exc})") from None
+            if a.shape != (2,):
+                raise ValueError(f"{agent}: action has shape {a.shape}, expected (2,)")
+            if not np.all(np.isfinite(a)):
+                raise ValueError(f"{agent}: action {a.tolist()} has NaN or inf entries")
+            command[i] = a
+        return np.clip(command, -1.0, 1.0)
+
+    # ------------------------------------------------------------------ observation
+    def _read_world(self) -> None:
+        poses, vel, w = self.world.robot_state()
+        c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
+        self._poses = poses
+        self._cos_sin = (c, s)
+        self._v = vel[:, 0] * c + vel[:, 1] * s
+        self._lateral = vel[:, 1] * c - vel[:, 0] * s
+        self._w = w
+        self._object_pose, self._object_vel = self.world.object_state()
+        cp, sp = math.cos(self._object_pose[2]), math.sin(self._object_pose[2])
+        self._shape_world = self._shape_local @ np.array([[cp, sp], [-sp, cp]]) + self._object_pose[:2]
+
+    def _goal_distance(self) -> float:
+        return float(math.hypot(self._goal[0] - self._object_pose[0], self._goal[1] - self._object_pose[1]))
+
+    def _observations(self) -> dict:
+        poses, (c, s) = self._poses, self._cos_sin
+        obj, objv = self._object_pose, self._object_vel
+        # World-frame points and vectors that every robot sees in its own frame:
+        # row 0 object centroid, rows 1..K shape points, row K+1 robot 0, ..., K+3 robot 2 (points);
+        # then the object velocity and goal - centroid (vectors, not shifted).
+        K = self.obs_params.n_shape_points
+        pts = self._pts_buf
+        pts[0] = obj[:2]
+        pts[1:K + 1] = self._shape_world
+        pts[K + 1:K + 4] = poses[:, :2]
+        pts[K + 4] = objv[:2]
+        pts[K + 5] = self._goal - obj[:2]
+        rel = pts[None, :, :] - poses[:, None, :2] * self._is_point
+        cc, ss = c[:, None], s[:, None]
+        rx = cc * rel[..., 0] + ss * rel[..., 1]  # (3, M) robot frame x
+        ry = cc * rel[..., 1] - ss * rel[..., 0]
+        out = self._obs_buf
+        o = self._obs_index
+        out[:, 0] = self._v
+        out[:, 1] = self._w
+        out[:, 2] = rx[:, 0]
+        out[:, 3] = ry[:, 0]
+        rel_heading = obj[2] - poses[:, 2]
+        out[:, 4] = np.cos(rel_heading)
+        out[:, 5] = np.sin(rel_heading)
+        out[:, 6] = rx[:, K + 4]
+        out[:, 7] = ry[:, K + 4]
+        out[:, 8] = objv[2]
+        out[:, o["shape_x"]] = rx[:, 1:K + 1]
+        out[:, o["shape_y"]] = ry[:, 1:K + 1]
+        out[:, o["goal"]] = rx[:, K + 5]
+        out[:, o["goal"] + 1] = ry[:, K + 5]
+        # Other robots j = i+1, i+2 (mod 3), each x, y, cos, sin, v, omega.
+        j = self._others  # (3, 2)
+        rows = self._rows
+        dth = poses[j, 2] - poses[rows, 2]
+        base = o["others"]
+        out[:, base:base + 12:6] = rx[rows, K + 1 + j]
+        out[:, base + 1:base + 12:6] = ry[rows, K + 1 + j]
+        out[:, base + 2:base + 12:6] = np.cos(dth)
+        out[:, base + 3:base + 12:6] = np.sin(dth)
+        out[:, base + 4:base + 12:6] = self._v[j]
+        out[:, base + 5:base + 12:6] = self._w[j]
+        out[:, o["ranges"]] = self._sensor.read(poses)
+        out[:, -1] = min(self._steps / self.max_cycles, 1.0)
+        obs = out.astype(np.float32)
+        np.clip(obs, self._obs_space.low, self._obs_space.high, out=obs)
+        return {"robot_0": obs[0], "robot_1": obs[1], "robot_2": obs[2]}
+
+    def _init_observation_buffers(self) -> None:
+        """Index arrays and scratch buffers for ``_observations`` (built once per env)."""
+        L, K = self.observation_layout, self.obs_params.n_shape_points
+        self._pts_buf = np.empty((K + 6, 2))
+        self._is_point = np.ones((1, K + 6, 1))
+        self._is_point[0, K + 4:] = 0.0
+        shape = L["object_shape"]
+        self._obs_index = {
+            "shape_x": np.arange(shape.start, shape.stop, 2),
+            "shape_y": np.arange(shape.start + 1, shape.stop, 2),
+            "goal": L["goal_from_object"].start,
+            "others": L["other_robots"].start,
+            "ranges": L["ranges"],
+        }
+        self._obs_buf = np.empty((3, L.size))
+        self._obs_buf[:, L["role"]] = np.eye(3)
+        self._others = (np.arange(3)[:, None] + np.array([1, 2])) % 3
+        self._rows = np.arange(3)[:, None]
+
+    def state(self) -> np.ndarray:
+        """Global world-frame state (see ``state_layout``), float32, inside ``state_space``."""
+        if self.world is None:
+            raise RuntimeError("state() called before reset()")
+        c, s = self._cos_sin
+        robots = np.stack([self._poses[:, 0], self._poses[:, 1], c, s, self._v, self._w], axis=1)
+        obj, objv = self._object_pose, self._object_vel
+        parts = [robots.ravel(), [obj[0], obj[1], math.cos(obj[2]), math.sin(obj[2]), *objv],
+                 self._shape_world.ravel(), self._goal, [min(self._steps / self.max_cycles, 1.0)]]
+        L = self.state_layout
+        return np.clip(np.concatenate(parts).astype(np.float32), L.low, L.high)
+
+    # ------------------------------------------------------------------ privileged view
+    def snapshot(self) -> Snapshot:
+        """A read-only, world-frame view of the current state (see ``Snapshot``)."""
+        if self.world is None:
+            raise RuntimeError("snapshot() called before reset()")
+        poses = self._poses.copy()
+        poses[:, 2] = np.arctan2(self._cos_sin[1], self._cos_sin[0])
+        sc = self.scenario
+        return Snapshot(
+            time=self._steps * self.physics.control_dt, step=self._steps, control_dt=self.physics.control_dt,
+            action_mode=self.action_mode, agents=tuple(self.possible_agents),
+            robot_poses=frozen_array(poses),
+            robot_velocities=frozen_array(np.stack([self._v, self._w], axis=1)),
+            robot_lateral_velocities=frozen_array(self._lateral),
+            robot_object_contact=frozen_array(self.world.robot_object_contact, dtype=bool),
+            object_pose=frozen_array(self._object_pose), object_velocity=frozen_array(self._object_vel),
+            object_vertices=frozen_array(self.world.object_world_vertices()),
+            object_mass=sc.object_mass, object_friction=sc.object_friction, obstacles=sc.obstacles,
+            arena=sc.arena, goal=frozen_array(self._goal), goal_tolerance=sc.goal_tolerance,
+            robot_params=self.robot, collisions=self.world.collision_count,
+        )
+
+    # ------------------------------------------------------------------ rendering
+    def render(self):
+        if self.render_mode is None:
+            return None
+        if self.world is None:
+            raise RuntimeError("render() called before reset()")
+        if self._renderer is None:
+            from .render import Renderer
+
+            self._renderer = Renderer(self.render_mode, self.metadata["render_fps"])
+            self._renderer.reset(self)
+        return self._renderer.draw(self)
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None

@@ -1,0 +1,440 @@
+"""The pymunk world: robots with the paper's wheel dynamics, the object, obstacles and walls.
+
+Top-down, gravity 0. Units are SI throughout: metres, seconds, kilograms, radians, newtons.
+
+* Robots (METHOD.md section 1, Eqs. 1-3): dynamic circle bodies whose centre is the axle
+  centre O_i. Each physics substep adds the wheel-torque accelerations of Eq. 3,
+  dv/dt = (tau_1 + tau_2) / (r m) along the heading and domega/dt = b (tau_1 - tau_2) / (r I),
+  then enforces the no-slip constraint of Eq. 1 by a lateral impulse bounded by wheel-ground
+  traction (|J| <= traction m g dt): a robot shoved harder than that slides sideways.
+* Object: one dynamic body at the polygon's centroid; a concave polygon is decomposed into convex
+  pymunk pieces. Ground friction is the top-down pymunk idiom: a PivotJoint and a GearJoint to the
+  static body with max_bias = 0, max_force = mu m g and a torque limit mu m g rho, where rho is
+  the polygon's support radius (the mean distance of its area from the centroid, i.e. the torque
+  of uniform Coulomb pressure in pure rotation).
+* Obstacles and walls: static circles/polygons and four thick wall boxes outside the arena.
+
+Speed: the substep loop is the hot path (10 substeps per 0.1 s control step). It talks to
+Chipmunk through pymunk's cffi handles (``pymunk._chipmunk.lib``) with plain Python floats,
+which costs about what setting one velocity per robot through pymunk's public API does. The
+public-API path is kept (``fast=False``) and a test checks the two give bitwise-identical
+trajectories.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pymunk
+import shapely
+from pymunk import autogeometry
+from pymunk._chipmunk import lib as _cp
+from shapely.geometry import Polygon
+
+from .params import GRAVITY, RobotParams
+from .scenario import CircleObstacle, Scenario
+
+# Collision types (pymunk Shape.collision_type).
+ROBOT, OBJECT, OBSTACLE, WALL = 1, 2, 3, 4
+
+
+@dataclasses.dataclass(frozen=True)
+class PhysicsParams:
+    """Time stepping and solver settings."""
+
+    control_dt: float = 0.1
+    """Control period [s]: one env step, one joint action (the paper's dt)."""
+    substeps: int = 10
+    """Physics substeps per control period (10 -> 10 ms substeps)."""
+    solver_iterations: int = 10
+    """Chipmunk constraint/contact solver iterations per substep."""
+    wall_thickness: float = 0.5
+    """Thickness of the static wall boxes outside the arena border [m] (thick, so that a fast
+    body cannot tunnel through in one substep)."""
+    velocity_servo_time_constant: float = 0.05
+    """Velocity action mode: first-order time constant of the robots' firmware velocity loop [s]
+    (see ``World.step``)."""
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.control_dt) and self.control_dt > 0):
+            raise ValueError(f"PhysicsParams.control_dt must be positive, got {self.control_dt!r}")
+        if not (isinstance(self.substeps, int) and self.substeps >= 1):
+            raise ValueError(f"PhysicsParams.substeps must be an integer >= 1, got {self.substeps!r}")
+        if not (isinstance(self.solver_iterations, int) and self.solver_iterations >= 1):
+            raise ValueError("PhysicsParams.solver_iterations must be an integer >= 1")
+        if not self.wall_thickness > 0:
+            raise ValueError("PhysicsParams.wall_thickness must be positive")
+        if not self.velocity_servo_time_constant >= self.control_dt / self.substeps:
+            raise ValueError(
+                "PhysicsParams.velocity_servo_time_constant must be at least one substep "
+                f"({self.control_dt / self.substeps} s) for the discrete servo to be stable"
+            )
+
+    @property
+    def substep_dt(self) -> float:
+        """Length of one physics substep [s]."""
+        return self.control_dt / self.substeps
+
+
+def convex_pieces(vertices: np.ndarray) -> list[np.ndarray]:
+    """Split a simple CCW polygon (N, 2) into convex pieces whose union is the polygon.
+
+    Convex input is returned whole. Concave input uses pymunk's exact convex decomposition
+    (tolerance 0); if that does not reproduce the polygon's area to 1e-9 relative, it falls back
+    to shapely's constrained Delaunay triangulation, which always does.
+    """
+    vertices = np.asarray(vertices, dtype=float)
+    poly = Polygon(vertices)
+    if abs(poly.convex_hull.area - poly.area) <= 1e-12 * max(poly.area, 1.0):
+        return [vertices]
+    closed = [tuple(p) for p in vertices] + [tuple(vertices[0])]
+    pieces = []
+    try:
+        for piece in autogeometry.convex_decomposition(closed, 0.0):
+            pts = np.array([tuple(p) for p in piece[:-1]], dtype=float)
+            if len(pts) >= 3 and Polygon(pts).area > 0:
+                pieces.append(pts)
+    except Exception:  # pymunk raises on inputs its decomposition cannot handle
+        pieces = []
+    total = sum(Polygon(p).area for p in pieces)
+    if pieces and abs(total - poly.area) <= 1e-9 * poly.area:
+        return pieces
+    triangles = shapely.constrained_delaunay_triangles(poly)
+    return [np.asarray(t.exterior.coords[:-1], dtype=float) for t in triangles.geoms]
+
+
+def support_radius(vertices: np.ndarray, samples_per_axis: int = 200) -> float:
+    """Mean distance of the polygon's area from its centroid [m] (numerical quadrature on a
+    ``samples_per_axis``-square grid of cell centres over the bounding box)."""
+    poly = Polygon(vertices)
+    c = np.array(poly.centroid.coords[0])
+    x0, y0, x1, y1 = poly.bounds
+    hx, hy = (x1 - x0) / samples_per_axis, (y1 - y0) / samples_per_axis
+    gx, gy = np.meshgrid(x0 + hx * (np.arange(samples_per_axis) + 0.5), y0 + hy * (np.arange(samples_per_axis) + 0.5))
+    inside = shapely.contains_xy(poly, gx, gy)
+    return float(np.hypot(gx[inside] - c[0], gy[inside] - c[1]).mean())
+
+
+def _wheel_update(th, vx, vy, w, a0, a1, consts, lateral_max):
+    """One substep of one robot's wheel dynamics (reference version of the fast loop's body).
+
+    Returns the new forward speed, lateral speed and yaw rate. ``consts`` is None in torque mode
+    (a0, a1 = forward and yaw velocity increments) or the servo constants in velocity mode
+    (a0, a1 = v and omega set-points).
+    """
+    c, s = math.cos(th), math.sin(th)
+    v = vx * c + vy * s
+    lat = vy * c - vx * s
+    if consts is None:
+        dv, dw = a0, a1
+    else:
+        kv, kw, tau_max, fv, fw = consts
+        t1 = kv * (a0 - v) + kw * (a1 - w)
+        t2 = kv * (a0 - v) - kw * (a1 - w)
+        peak = max(abs(t1), abs(t2))
+        if peak > tau_max:
+            t1 *= tau_max / peak
+            t2 *= tau_max / peak
+        dv, dw = (t1 + t2) * fv, (t1 - t2) * fw
+    if lat > lateral_max:
+        lat -= lateral_max
+    elif lat < -lateral_max:
+        lat += lateral_max
+    else:
+        lat = 0.0
+    return v + dv, lat, w + dw
+
+
+def _substeps_fast(space_ptr, ptrs, items, consts, substeps: int, dt: float, lateral_max: float) -> None:
+    """The hot substep loop through Chipmunk's cffi functions; the same arithmetic, in the same
+    order, as ``_wheel_update`` (a test checks bitwise equality with the public-API loop)."""
+    get_angle, get_vel, get_w = _cp.cpBodyGetAngle, _cp.cpBodyGetVelocity, _cp.cpBodyGetAngularVelocity
+    set_vel, set_w = _cp.cpBodySetVelocity, _cp.cpBodySetAngularVelocity
+    space_step = _cp.cpSpaceStep
+    cos, sin = math.cos, math.sin
+    items = [(ptrs[i], a0, a1) for i, a0, a1 in items]
+    if consts is None:
+        for _ in range(substeps):
+            for p, dv, dw in items:
+                th = get_angle(p)
+                vel = get_vel(p)
+                vx = vel.x
+                vy = vel.y
+                c = cos(th)
+                s = sin(th)
+                v = vx * c + vy * s
+                lat = vy * c - vx * s
+                if lat > lateral_max:
+                    lat -= lateral_max
+                elif lat < -lateral_max:
+                    lat += lateral_max
+                else:
+                    lat = 0.0
+                v = v + dv
+                set_vel(p, (v * c - lat * s, v * s + lat * c))
+                set_w(p, get_w(p) + dw)
+            space_step(space_ptr, dt)
+        return
+    kv, kw, tau_max, fv, fw = consts
+    for _ in range(substeps):
+        for p, vd, wd in items:
+            th = get_angle(p)
+            vel = get_vel(p)
+            vx = vel.x
+            vy = vel.y
+            w = get_w(p)
+            c = cos(th)
+            s = sin(th)
+            v = vx * c + vy * s
+            lat = vy * c - vx * s
+            ev = kv * (vd - v)
+            ew = kw * (wd - w)
+            t1 = ev + ew
+            t2 = ev - ew
+            peak = max(abs(t1), abs(t2))
+            if peak > tau_max:
+                t1 *= tau_max / peak
+                t2 *= tau_max / peak
+            if lat > lateral_max:
+                lat -= lateral_max
+            elif lat < -lateral_max:
+                lat += lateral_max
+            else:
+                lat = 0.0
+            v = v + (t1 + t2) * fv
+            set_vel(p, (v * c - lat * s, v * s + lat * c))
+            set_w(p, w + (t1 - t2) * fw)
+        space_step(space_ptr, dt)
+
+
+def _arbiters(body: pymunk.Body) -> list:
+    """The body's current arbiters (contacts)."""
+    out: list = []
+    body.each_arbiter(out.append)
+    return out
+
+
+class World:
+    """The physics of one episode. Rebuilt from its ``Scenario`` on every env reset.
+
+    Args:
+        scenario: a validated scenario.
+        robot: robot parameters (all three robots share them).
+        physics: time stepping settings.
+        fast: use the cffi fast path in the substep loop (default); ``False`` uses only pymunk's
+            public API (same numbers, about 2x slower).
+    """
+
+    def __init__(self, scenario: Scenario, robot: RobotParams, physics: PhysicsParams, fast: bool = True):
+        self.scenario = scenario
+        self.robot = robot
+        self.physics = physics
+        self.fast = fast
+        space = pymunk.Space()
+        space.gravity = (0.0, 0.0)
+        space.iterations = physics.solver_iterations
+        self.space = space
+        self._add_walls()
+        self._add_obstacles()
+        self._add_object()
+        self._add_robots()
+        self._install_contact_handlers()
+        self.time = 0.0
+        self.steps = 0
+
+    # ------------------------------------------------------------------ building
+    def _add_walls(self) -> None:
+        w, h = self.scenario.arena
+        t = self.physics.wall_thickness
+        boxes = [
+            [(-t, -t), (w + t, -t), (w + t, 0.0), (-t, 0.0)],
+            [(-t, h), (w + t, h), (w + t, h + t), (-t, h + t)],
+            [(-t, 0.0), (0.0, 0.0), (0.0, h), (-t, h)],
+            [(w, 0.0), (w + t, 0.0), (w + t, h), (w, h)],
+        ]
+        for box in boxes:
+            shape = pymunk.Poly(self.space.static_body, box)
+            shape.collision_type = WALL
+            shape.friction = 1.0
+            self.space.add(shape)
+
+    def _add_obstacles(self) -> None:
+        for obstacle in self.scenario.obstacles:
+            if isinstance(obstacle, CircleObstacle):
+                shapes = [pymunk.Circle(self.space.static_body, obstacle.radius, tuple(obstacle.center))]
+            else:
+                shapes = [pymunk.Poly(self.space.static_body, [tuple(p) for p in piece])
+                          for piece in convex_pieces(np.array(obstacle.vertices))]
+            for shape in shapes:
+                shape.collision_type = OBSTACLE
+                shape.friction = 1.0
+                self.space.add(shape)
+
+    def _add_object(self) -> None:
+        sc = self.scenario
+        verts = np.array(sc.object_vertices, dtype=float)
+        poly = Polygon(verts)
+        centroid = np.array(poly.centroid.coords[0])
+        local = verts - centroid
+        pieces = convex_pieces(local)
+        # Moment of inertia of the uniform lamina: sum of the pieces' moments about the centroid.
+        area = poly.area
+        moment = sum(
+            pymunk.moment_for_poly(sc.object_mass * Polygon(p).area / area, [tuple(q) for q in p])
+            for p in pieces
+        )
+        body = pymunk.Body(sc.object_mass, moment)
+        body.position = tuple(centroid)
+        self.space.add(body)
+        self.object_shapes = []
+        for piece in pieces:
+            shape = pymunk.Poly(body, [tuple(q) for q in piece])
+            shape.collision_type = OBJECT
+            shape.friction = self.robot.contact_friction
+            self.space.add(shape)
+            self.object_shapes.append(shape)
+        friction_force = sc.object_friction * sc.object_mass * GRAVITY
+        self.object_support_radius = support_radius(local)
+        pivot = pymunk.PivotJoint(self.space.static_body, body, (0.0, 0.0), (0.0, 0.0))
+        pivot.max_bias = 0.0
+        pivot.max_force = friction_force
+        gear = pymunk.GearJoint(self.space.static_body, body, 0.0, 1.0)
+        gear.max_bias = 0.0
+        gear.max_force = friction_force * self.object_support_radius
+        self.space.add(pivot, gear)
+        self.object_body = body
+        self.object_local_vertices = local
+        self.object_pieces = pieces
+
+    def _add_robots(self) -> None:
+        rp = self.robot
+        self.robot_bodies = []
+        self.robot_shapes = []
+        for x, y, theta in self.scenario.robots:
+            body = pymunk.Body(rp.mass, rp.inertia)
+            body.position = (x, y)
+            body.angle = theta
+            shape = pymunk.Circle(body, rp.radius)
+            shape.collision_type = ROBOT
+            shape.friction = rp.contact_friction
+            self.space.add(body, shape)
+            self.robot_bodies.append(body)
+            self.robot_shapes.append(shape)
+        self._robot_ptrs = [b._body for b in self.robot_bodies]
+        self._robot_index = {shape: i for i, shape in enumerate(self.robot_shapes)}
+
+    def _install_contact_handlers(self) -> None:
+        self.contact_pairs: set = set()
+        """(robot or object) x (obstacle or wall) shape pairs in contact at the end of the
+        current control step, as (id, id) pairs."""
+        self.collision_count = 0
+        """New robot/object contacts with obstacles or walls since the world was built (counted
+        in every substep, by Chipmunk's begin event)."""
+        self.robot_object_contact = [False, False, False]
+        """Whether each robot touches the object at the end of the current control step."""
+
+        def hazard_begin(arbiter, space, data):
+            self.collision_count += 1
+
+        for mover in (ROBOT, OBJECT):
+            for hazard in (OBSTACLE, WALL):
+                self.space.on_collision(mover, hazard, begin=hazard_begin)
+
+    def _read_contacts(self) -> None:
+        """Classify the contacts present after the last substep (once per control step: per
+        substep callbacks would cost more than the physics)."""
+        pairs = set()
+        touching = [False, False, False]
+        hazards = (OBSTACLE, WALL)
+        for i, body in enumerate(self.robot_bodies):
+            for arbiter in _arbiters(body):
+                a, b = arbiter.shapes
+                other = b if a.body is body else a
+                if other.collision_type in hazards:
+                    pairs.add((id(a), id(b)))
+                elif other.collision_type == OBJECT:
+                    touching[i] = True
+        for arbiter in _arbiters(self.object_body):
+            a, b = arbiter.shapes
+            if a.collision_type in hazards or b.collision_type in hazards:
+                pairs.add((id(a), id(b)))
+        self.contact_pairs = pairs
+        self.robot_object_contact = touching
+
+    # ------------------------------------------------------------------ stepping
+    def step(self, command: np.ndarray, velocity_mode: bool) -> None:
+        """Advance one control period with a zero-order-hold command for each robot.
+
+        Args:
+            command: (3, 2) float array. Torque mode (``velocity_mode=False``): wheel torques
+                (tau_1 right, tau_2 left) [N m], already within +-tau_max. Velocity mode:
+                body-velocity set-points (v [m/s], omega [rad/s]), realised by the robot's
+                firmware servo: every substep it computes the accelerations that would close the
+                velocity error with time constant T (``PhysicsParams.velocity_servo_time_constant``),
+                maps them to wheel torques through tau = A^-1 u (METHOD.md section 1), and
+                scales both torques down together if either exceeds tau_max (so the commanded
+                curvature is kept).
+            velocity_mode: selects the meaning of ``command``.
+        """
+        rp = self.robot
+        dt = self.physics.substep_dt
+        r, b, m, inertia = rp.wheel_radius, rp.half_axle, rp.mass, rp.inertia
+        lateral_max = rp.traction * GRAVITY * dt  # largest lateral velocity change per substep
+        cmd = [(float(c0), float(c1)) for c0, c1 in command]
+        if velocity_mode:
+            # Firmware servo constants: u = (V_d - V) / T, tau = A^-1 u = r [[m/2, I/2b], [m/2, -I/2b]] u.
+            k = 1.0 / self.physics.velocity_servo_time_constant
+            items = [(i, vd, wd) for i, (vd, wd) in enumerate(cmd)]
+            consts = (0.5 * r * m * k, 0.5 * r * inertia / b * k, rp.tau_max, dt / (r * m), b * dt / (r * inertia))
+        else:
+            # Eq. 3 with C = 0: constant velocity increments per substep over the control period.
+            items = [(i, (t1 + t2) / (r * m) * dt, b * (t1 - t2) / (r * inertia) * dt) for i, (t1, t2) in enumerate(cmd)]
+            consts = None
+        if self.fast:
+            _substeps_fast(self.space._space, self._robot_ptrs, items, consts, self.physics.substeps, dt, lateral_max)
+        else:
+            self._substeps_public(items, consts, dt, lateral_max)
+        self._read_contacts()
+        self.steps += 1
+        self.time = self.steps * self.physics.control_dt
+
+    def _substeps_public(self, items, consts, dt: float, lateral_max: float) -> None:
+        """The reference substep loop, through pymunk's public API only (see ``_substeps_fast``)."""
+        for _ in range(self.physics.substeps):
+            for i, a0, a1 in items:
+                body = self.robot_bodies[i]
+                vx, vy = body.velocity
+                v, lat, w = _wheel_update(body.angle, vx, vy, body.angular_velocity, a0, a1, consts, lateral_max)
+                c, s = math.cos(body.angle), math.sin(body.angle)
+                body.velocity = (v * c - lat * s, v * s + lat * c)
+                body.angular_velocity = w
+            self.space.step(dt)
+
+    # ------------------------------------------------------------------ reading
+    def robot_state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Robot poses (3, 3) [x, y, theta], world velocities (3, 2) [m/s] and yaw rates (3,)
+        [rad/s]. theta is the body angle, not wrapped."""
+        get_pos, get_angle, get_vel, get_w = _cp.cpBodyGetPosition, _cp.cpBodyGetAngle, _cp.cpBodyGetVelocity, _cp.cpBodyGetAngularVelocity
+        rows = []
+        for p in self._robot_ptrs:
+            pos, vel = get_pos(p), get_vel(p)
+            rows.append((pos.x, pos.y, get_angle(p), vel.x, vel.y, get_w(p)))
+        data = np.array(rows)
+        return data[:, :3], data[:, 3:5], data[:, 5]
+
+    def object_state(self) -> tuple[np.ndarray, np.ndarray]:
+        """Object pose (3,) [x, y, phi] of its centroid (phi: rotation since the start [rad])
+        and velocity (3,) [vx, vy (m/s), omega (rad/s)]."""
+        body = self.object_body
+        x, y = body.position
+        vx, vy = body.velocity
+        return np.array([x, y, body.angle]), np.array([vx, vy, body.angular_velocity])
+
+    def object_world_vertices(self, local: np.ndarray | None = None) -> np.ndarray:
+        """Points given in the object's body frame (default: its vertices), in the world frame."""
+        local = self.object_local_vertices if local is None else local
+        pose, _ = self.object_state()
+        c, s = math.cos(pose[2]), math.sin(pose[2])
+        return local @ np.array([[c, s], [-s, c]]) + pose[:2]

@@ -1,0 +1,34 @@
+"""transport_v0: three differential-drive robots transport a convex or concave object.
+
+The versioned face of the environment (see ``envs.transport.env.TransportEnv`` for the full
+contract)::
+
+    from envs import transport_v0
+    env = transport_v0.parallel_env(scenario="paper_concave", action_mode="torque")
+    aec = transport_v0.env(scenario="random")
+"""
+
+from __future__ import annotations
+
+from pettingzoo.utils import wrappers
+from pettingzoo.utils.conversions import parallel_to_aec
+
+from .transport.env import TransportEnv
+
+__all__ = ["env", "parallel_env", "raw_env", "TransportEnv"]
+
+
+def raw_env(**kwargs) -> TransportEnv:
+    """The unwrapped parallel env (``TransportEnv``)."""
+    return TransportEnv(**kwargs)
+
+
+def parallel_env(**kwargs) -> TransportEnv:
+    """The PettingZoo ParallelEnv (the native form of this environment)."""
+    return raw_env(**kwargs)
+
+
+def env(**kwargs):
+    """The AEC form: ``parallel_to_aec`` of the parallel env, with PettingZoo's order-enforcing
+    wrapper (errors on step before reset, etc.)."""
+    return wrappers.OrderEnforcingWrapper(parallel_to_aec(raw_env(**kwargs)))
