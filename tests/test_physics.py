@@ -206,3 +206,23 @@ def test_torque_mode_speed_follows_impulse_of_saturated_action():
     env.step({"robot_0": np.array([5.0, 5.0]), "robot_1": np.zeros(2), "robot_2": np.zeros(2)})
     v = env.snapshot().robot_velocities[0, 0]
     assert v == pytest.approx(2 * RP.tau_max / (RP.wheel_radius * RP.mass) * 0.1, rel=1e-6)
+
+
+@pytest.mark.parametrize("target", ["wall", "object"])
+def test_contacts_do_not_let_a_robot_sink_in(target):
+    # Robot 0 drives at full torque for 3 s into the left wall, or into the object (square
+    # 4.8-5.4) from 0.5 m below it. Chipmunk resolves overlap beyond the 1 mm slop at about
+    # 6 (overlap - slop) m/s per substep, so 21 N leaves about 6 mm; pymunk's default slop of
+    # 0.1 would leave 10 cm.
+    robots = [[0.5, 1.0, math.pi], [1.0, 2.5, 0.0], [1.0, 4.0, 0.0]] if target == "wall" else \
+        [[5.1, 4.3, math.pi / 2], [1.0, 2.5, 0.0], [1.0, 4.0, 0.0]]
+    world = make_world(robots=robots, object={"vertices": [[4.8, 4.8], [5.4, 4.8], [5.4, 5.4], [4.8, 5.4]], "mass": 30.0})
+    tau = np.zeros((3, 2))
+    tau[0] = [RP.tau_max, RP.tau_max]
+    worst = 0.0
+    for _ in range(30):
+        world.step(tau, velocity_mode=False)
+        x, y = world.robot_bodies[0].position
+        gap = x - RP.radius if target == "wall" else world.object_body.position.y - 0.3 - (y + RP.radius)
+        worst = min(worst, gap)
+    assert -0.01 < worst <= 0.0

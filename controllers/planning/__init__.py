@@ -1,0 +1,35 @@
+"""Planning for the three-robot transport (METHOD.md sections 2-4): pure geometry.
+
+- :func:`plan_path` (Lazy) Theta* paths on a conservative grid with exact start/goal
+  (``theta_star``), checked against :func:`visibility_shortest_path` (``visibility``);
+- :func:`proper_points` the formation around the object (``formation``, Eqs. 4-25) and
+  :func:`assign_robots`;
+- :func:`plan_approach` collision-free timed approaches to the proper points (``approach``);
+- :func:`plan_transport` the rigid formation's time-parameterised reference (``transport``).
+
+No simulator imports: shapely, numpy, networkx and heapq only.
+"""
+
+from .approach import ApproachPlan, plan_approach
+from .formation import Formation, NoFormationError, assign_robots, proper_points
+from .geometry import FreeSpace
+from .theta_star import NoPathError, SearchResult, plan_path, search
+from .transport import TransportReference, plan_transport
+from .visibility import visibility_shortest_path
+
+__all__ = [
+    "ApproachPlan",
+    "Formation",
+    "FreeSpace",
+    "NoFormationError",
+    "NoPathError",
+    "SearchResult",
+    "TransportReference",
+    "assign_robots",
+    "plan_approach",
+    "plan_path",
+    "plan_transport",
+    "proper_points",
+    "search",
+    "visibility_shortest_path",
+]

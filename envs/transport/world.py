@@ -50,6 +50,9 @@ class PhysicsParams:
     """Physics substeps per control period (10 -> 10 ms substeps)."""
     solver_iterations: int = 10
     """Chipmunk constraint/contact solver iterations per substep."""
+    collision_slop: float = 0.001
+    """Overlap between shapes that contacts tolerate [m] (pymunk's default, 0.1, assumes pixels
+    and would let a robot sink 10 cm into the object)."""
     wall_thickness: float = 0.5
     """Thickness of the static wall boxes outside the arena border [m] (thick, so that a fast
     body cannot tunnel through in one substep)."""
@@ -64,6 +67,8 @@ class PhysicsParams:
             raise ValueError(f"PhysicsParams.substeps must be an integer >= 1, got {self.substeps!r}")
         if not (isinstance(self.solver_iterations, int) and self.solver_iterations >= 1):
             raise ValueError("PhysicsParams.solver_iterations must be an integer >= 1")
+        if not (math.isfinite(self.collision_slop) and self.collision_slop >= 0):
+            raise ValueError(f"PhysicsParams.collision_slop must be >= 0 [m], got {self.collision_slop!r}")
         if not self.wall_thickness > 0:
             raise ValueError("PhysicsParams.wall_thickness must be positive")
         if not self.velocity_servo_time_constant >= self.control_dt / self.substeps:
@@ -117,96 +122,83 @@ def support_radius(vertices: np.ndarray, samples_per_axis: int = 200) -> float:
     return float(np.hypot(gx[inside] - c[0], gy[inside] - c[1]).mean())
 
 
-def _wheel_update(th, vx, vy, w, a0, a1, consts, lateral_max):
-    """One substep of one robot's wheel dynamics (reference version of the fast loop's body).
+def _substeps(space, handles, accessors, items, servo, substeps: int, dt: float, lateral_max: float) -> None:
+    """The substep loop: wheel dynamics (Eq. 3), the firmware servo in velocity mode, the
+    traction-bounded no-slip impulse (Eq. 1), then one Chipmunk step, ``substeps`` times.
 
-    Returns the new forward speed, lateral speed and yaw rate. ``consts`` is None in torque mode
-    (a0, a1 = forward and yaw velocity increments) or the servo constants in velocity mode
-    (a0, a1 = v and omega set-points).
+    ``accessors`` are (get_angle, get_velocity, get_angular_velocity, set_velocity,
+    set_angular_velocity, step) acting on ``handles`` and ``space``: Chipmunk's cffi functions on
+    raw pointers (the fast path) or pymunk's public API on Body/Space objects (the reference
+    path); the arithmetic is the same, so both give bitwise-identical results (tested).
+
+    Torque mode (``servo`` None): ``items`` rows are (robot, dv, dw), the constant velocity
+    increments per substep. Velocity mode: rows are (robot, v_d, w_d) and ``servo`` is
+    (kp_v, kp_w, ki_v, ki_w, tau_max, fv, fw, integrals), where ``integrals`` is the per-robot
+    [int e_v, int e_w] list carried across control steps (updated in place).
     """
-    c, s = math.cos(th), math.sin(th)
-    v = vx * c + vy * s
-    lat = vy * c - vx * s
-    if consts is None:
-        dv, dw = a0, a1
-    else:
-        kv, kw, tau_max, fv, fw = consts
-        t1 = kv * (a0 - v) + kw * (a1 - w)
-        t2 = kv * (a0 - v) - kw * (a1 - w)
-        peak = max(abs(t1), abs(t2))
-        if peak > tau_max:
-            t1 *= tau_max / peak
-            t2 *= tau_max / peak
-        dv, dw = (t1 + t2) * fv, (t1 - t2) * fw
-    if lat > lateral_max:
-        lat -= lateral_max
-    elif lat < -lateral_max:
-        lat += lateral_max
-    else:
-        lat = 0.0
-    return v + dv, lat, w + dw
-
-
-def _substeps_fast(space_ptr, ptrs, items, consts, substeps: int, dt: float, lateral_max: float) -> None:
-    """The hot substep loop through Chipmunk's cffi functions; the same arithmetic, in the same
-    order, as ``_wheel_update`` (a test checks bitwise equality with the public-API loop)."""
-    get_angle, get_vel, get_w = _cp.cpBodyGetAngle, _cp.cpBodyGetVelocity, _cp.cpBodyGetAngularVelocity
-    set_vel, set_w = _cp.cpBodySetVelocity, _cp.cpBodySetAngularVelocity
-    space_step = _cp.cpSpaceStep
+    get_angle, get_vel, get_w, set_vel, set_w, step = accessors
     cos, sin = math.cos, math.sin
-    items = [(ptrs[i], a0, a1) for i, a0, a1 in items]
-    if consts is None:
-        for _ in range(substeps):
-            for p, dv, dw in items:
-                th = get_angle(p)
-                vel = get_vel(p)
-                vx = vel.x
-                vy = vel.y
-                c = cos(th)
-                s = sin(th)
-                v = vx * c + vy * s
-                lat = vy * c - vx * s
-                if lat > lateral_max:
-                    lat -= lateral_max
-                elif lat < -lateral_max:
-                    lat += lateral_max
-                else:
-                    lat = 0.0
-                v = v + dv
-                set_vel(p, (v * c - lat * s, v * s + lat * c))
-                set_w(p, get_w(p) + dw)
-            space_step(space_ptr, dt)
-        return
-    kv, kw, tau_max, fv, fw = consts
+    rows = [(handles[i], i, a0, a1) for i, a0, a1 in items]
+    if servo is not None:
+        kpv, kpw, kiv, kiw, tau_max, fv, fw, integrals = servo
     for _ in range(substeps):
-        for p, vd, wd in items:
-            th = get_angle(p)
-            vel = get_vel(p)
+        for h, i, a0, a1 in rows:
+            th = get_angle(h)
+            vel = get_vel(h)
             vx = vel.x
             vy = vel.y
-            w = get_w(p)
+            w = get_w(h)
             c = cos(th)
             s = sin(th)
             v = vx * c + vy * s
             lat = vy * c - vx * s
-            ev = kv * (vd - v)
-            ew = kw * (wd - w)
-            t1 = ev + ew
-            t2 = ev - ew
-            peak = max(abs(t1), abs(t2))
-            if peak > tau_max:
-                t1 *= tau_max / peak
-                t2 *= tau_max / peak
+            if servo is None:
+                v = v + a0
+                w = w + a1
+            else:
+                # PI servo on (v, omega): u = kp e + ki int e, tau = A^-1 u (METHOD.md section 1),
+                # both wheels scaled together at the torque limit; no integration while saturated.
+                ev = a0 - v
+                ew = a1 - w
+                acc = integrals[i]
+                t1v = kpv * ev + kiv * acc[0]
+                t1w = kpw * ew + kiw * acc[1]
+                t1 = t1v + t1w
+                t2 = t1v - t1w
+                peak = max(abs(t1), abs(t2))
+                if peak > tau_max:
+                    t1 *= tau_max / peak
+                    t2 *= tau_max / peak
+                else:
+                    acc[0] += ev * dt
+                    acc[1] += ew * dt
+                v = v + (t1 + t2) * fv
+                w = w + (t1 - t2) * fw
             if lat > lateral_max:
                 lat -= lateral_max
             elif lat < -lateral_max:
                 lat += lateral_max
             else:
                 lat = 0.0
-            v = v + (t1 + t2) * fv
-            set_vel(p, (v * c - lat * s, v * s + lat * c))
-            set_w(p, w + (t1 - t2) * fw)
-        space_step(space_ptr, dt)
+            set_vel(h, (v * c - lat * s, v * s + lat * c))
+            set_w(h, w)
+        step(space, dt)
+
+
+_FAST = (_cp.cpBodyGetAngle, _cp.cpBodyGetVelocity, _cp.cpBodyGetAngularVelocity,
+         _cp.cpBodySetVelocity, _cp.cpBodySetAngularVelocity, _cp.cpSpaceStep)
+
+
+def _set_velocity(body, value):
+    body.velocity = value
+
+
+def _set_angular_velocity(body, value):
+    body.angular_velocity = value
+
+
+_PUBLIC = (lambda body: body.angle, lambda body: body.velocity, lambda body: body.angular_velocity,
+           _set_velocity, _set_angular_velocity, lambda space, dt: space.step(dt))
 
 
 def _arbiters(body: pymunk.Body) -> list:
@@ -235,6 +227,7 @@ class World:
         space = pymunk.Space()
         space.gravity = (0.0, 0.0)
         space.iterations = physics.solver_iterations
+        space.collision_slop = physics.collision_slop
         self.space = space
         self._add_walls()
         self._add_obstacles()
@@ -323,6 +316,7 @@ class World:
             self.robot_bodies.append(body)
             self.robot_shapes.append(shape)
         self._robot_ptrs = [b._body for b in self.robot_bodies]
+        self._servo_integrals = [[0.0, 0.0] for _ in self.robot_bodies]
         self._robot_index = {shape: i for i, shape in enumerate(self.robot_shapes)}
 
     def _install_contact_handlers(self) -> None:
@@ -371,11 +365,13 @@ class World:
             command: (3, 2) float array. Torque mode (``velocity_mode=False``): wheel torques
                 (tau_1 right, tau_2 left) [N m], already within +-tau_max. Velocity mode:
                 body-velocity set-points (v [m/s], omega [rad/s]), realised by the robot's
-                firmware servo: every substep it computes the accelerations that would close the
-                velocity error with time constant T (``PhysicsParams.velocity_servo_time_constant``),
-                maps them to wheel torques through tau = A^-1 u (METHOD.md section 1), and
-                scales both torques down together if either exceeds tau_max (so the commanded
-                curvature is kept).
+                firmware servo: every substep a PI law u = (2/T) e + (1/T^2) int e on the
+                velocity error e (critically damped, time constant T =
+                ``PhysicsParams.velocity_servo_time_constant``; the integral removes the
+                steady-state lag under load, such as pushing the object) is mapped to wheel
+                torques through tau = A^-1 u (METHOD.md section 1); both torques are scaled down
+                together if either exceeds tau_max (keeping the commanded curvature), and the
+                integral is frozen while saturated (anti-windup).
             velocity_mode: selects the meaning of ``command``.
         """
         rp = self.robot
@@ -384,33 +380,25 @@ class World:
         lateral_max = rp.traction * GRAVITY * dt  # largest lateral velocity change per substep
         cmd = [(float(c0), float(c1)) for c0, c1 in command]
         if velocity_mode:
-            # Firmware servo constants: u = (V_d - V) / T, tau = A^-1 u = r [[m/2, I/2b], [m/2, -I/2b]] u.
-            k = 1.0 / self.physics.velocity_servo_time_constant
+            # Firmware PI servo: u = kp e + ki int e with kp = 2/T, ki = 1/T^2 (critically damped
+            # for dV/dt = u, both closed-loop poles at -1/T); tau = A^-1 u = r [[m/2, I/2b], [m/2, -I/2b]] u.
+            T = self.physics.velocity_servo_time_constant
+            kp, ki = 2.0 / T, 1.0 / T**2
+            hv, hw = 0.5 * r * m, 0.5 * r * inertia / b
             items = [(i, vd, wd) for i, (vd, wd) in enumerate(cmd)]
-            consts = (0.5 * r * m * k, 0.5 * r * inertia / b * k, rp.tau_max, dt / (r * m), b * dt / (r * inertia))
+            servo = (hv * kp, hw * kp, hv * ki, hw * ki, rp.tau_max, dt / (r * m), b * dt / (r * inertia),
+                     self._servo_integrals)
         else:
             # Eq. 3 with C = 0: constant velocity increments per substep over the control period.
             items = [(i, (t1 + t2) / (r * m) * dt, b * (t1 - t2) / (r * inertia) * dt) for i, (t1, t2) in enumerate(cmd)]
-            consts = None
+            servo = None
         if self.fast:
-            _substeps_fast(self.space._space, self._robot_ptrs, items, consts, self.physics.substeps, dt, lateral_max)
+            _substeps(self.space._space, self._robot_ptrs, _FAST, items, servo, self.physics.substeps, dt, lateral_max)
         else:
-            self._substeps_public(items, consts, dt, lateral_max)
+            _substeps(self.space, self.robot_bodies, _PUBLIC, items, servo, self.physics.substeps, dt, lateral_max)
         self._read_contacts()
         self.steps += 1
         self.time = self.steps * self.physics.control_dt
-
-    def _substeps_public(self, items, consts, dt: float, lateral_max: float) -> None:
-        """The reference substep loop, through pymunk's public API only (see ``_substeps_fast``)."""
-        for _ in range(self.physics.substeps):
-            for i, a0, a1 in items:
-                body = self.robot_bodies[i]
-                vx, vy = body.velocity
-                v, lat, w = _wheel_update(body.angle, vx, vy, body.angular_velocity, a0, a1, consts, lateral_max)
-                c, s = math.cos(body.angle), math.sin(body.angle)
-                body.velocity = (v * c - lat * s, v * s + lat * c)
-                body.angular_velocity = w
-            self.space.step(dt)
 
     # ------------------------------------------------------------------ reading
     def robot_state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

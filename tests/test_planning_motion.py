@@ -1,0 +1,183 @@
+"""Approach plans and transport references (METHOD.md sections 3-4, issue 4)."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import shapely
+import shapely.affinity
+import yaml
+
+from controllers.planning import NoPathError, assign_robots, plan_approach, plan_transport, proper_points
+from controllers.planning.approach import DEFAULT_APPROACH, approach_space, unicycle_reference
+from controllers.planning.theta_star import search
+from controllers.planning.transport import DEFAULT_TRANSPORT
+from envs.transport.params import PAPER_ROBOT
+
+R = PAPER_ROBOT.radius
+V_MAX, W_MAX = PAPER_ROBOT.v_max, PAPER_ROBOT.omega_max
+SCENARIOS = Path(__file__).resolve().parents[1] / "envs" / "transport" / "scenarios"
+DT = 0.02  # [s] sampling of the checks
+
+
+def load(name):
+    sc = yaml.safe_load((SCENARIOS / f"{name}.yaml").read_text())
+    V = np.asarray(sc["object"]["vertices"], dtype=float)
+    return sc, V, sc.get("obstacles") or [], sc["arena"], np.asarray(sc["robots"], dtype=float), np.asarray(sc["goal"])
+
+
+def samples(ref, duration):
+    times = np.arange(0.0, duration + DT, DT)
+    return times, np.array([ref.sample(float(t)) for t in times])
+
+
+def min_pair_distance(rows):
+    return min(float(np.min(np.hypot(*(rows[:, a, :2] - rows[:, b, :2]).T))) for a, b in ((0, 1), (0, 2), (1, 2)))
+
+
+def paper_setup(name):
+    sc, V, obstacles, arena, starts, goal = load(name)
+    centroid = np.asarray(shapely.Polygon(V).centroid.coords[0])
+    f = proper_points(V, R, goal - centroid, obstacles=obstacles, arena=arena)
+    perm = assign_robots(starts, f.points, obstacles, arena, V, R)
+    return V, obstacles, arena, starts, goal, f, f.points[list(perm)]
+
+
+@pytest.mark.parametrize("name", ["paper_convex", "paper_concave"])
+def test_paper_approach_is_collision_free_and_within_limits(name):
+    V, obstacles, arena, starts, goal, f, goals = paper_setup(name)
+    plan = plan_approach(starts, goals, f.direction, V, obstacles, arena, R, V_MAX, W_MAX)
+    times, rows = samples(plan, plan.duration + 1.0)
+    assert min_pair_distance(rows) >= 2 * R
+    assert np.allclose(rows[0, :, :2], starts[:, :2]) and np.allclose(rows[0, :, 2], starts[:, 2])
+    assert np.allclose(rows[-1, :, :2], goals)
+    heading = math.atan2(f.direction[1], f.direction[0])
+    assert np.allclose(np.angle(np.exp(1j * (rows[-1, :, 2] - heading))), 0.0, atol=1e-9)
+    assert np.all(np.abs(rows[:, :, 3]) <= DEFAULT_APPROACH.cruise_fraction * V_MAX + 1e-12)
+    assert np.all(np.abs(rows[:, :, 4]) <= DEFAULT_APPROACH.cruise_fraction * W_MAX + 1e-12)
+    # continuity: no sample-to-sample jump beyond the speed limits allow
+    jumps = np.abs(np.diff(rows[:, :, :3], axis=0))
+    assert jumps[..., :2].max() <= V_MAX * DT + 1e-9 and jumps[..., 2].max() <= W_MAX * DT + 1e-9
+    # every robot's disc stays clear of the object (contact allowed) and of obstacles
+    poly = shapely.Polygon(V)
+    for i in range(3):
+        d = shapely.distance(poly, shapely.points(rows[:, i, :2]))
+        assert d.min() >= R - DEFAULT_APPROACH.object_slack - 1e-9
+
+
+def test_crossing_robots_wait_instead_of_colliding():
+    V = [[5.2, 0.3], [5.7, 0.3], [5.7, 0.8], [5.2, 0.8]]  # object out of the way
+    starts = np.array([[1.0, 3.0, 0.0], [5.0, 3.0, math.pi], [3.0, 5.2, -math.pi / 2]])
+    goals = np.array([[5.0, 4.0], [1.0, 4.0], [3.0, 1.0]])
+    plan = plan_approach(starts, goals, (1.0, 0.0), V, [], (6.0, 6.0), R, V_MAX, W_MAX)
+    _, rows = samples(plan, plan.duration)
+    assert min_pair_distance(rows) >= 2 * R + DEFAULT_APPROACH.check_margin - V_MAX * DT
+    assert max(plan.delays) > 0
+    # the same paths without waiting would collide: the waiting is what keeps them apart
+    undelayed = []
+    for i in range(3):
+        discs = [goals[j] for j in plan.order[: plan.order.index(i)]] + [starts[j, :2] for j in plan.order[plan.order.index(i) + 1:]]
+        path = search(approach_space(V, [], (6.0, 6.0), R, 0.05, discs), starts[i, :2], goals[i]).path
+        undelayed.append(unicycle_reference(path, starts[i, 2], 0.0, V_MAX, W_MAX))
+    end = max(r.duration for r in undelayed)
+    rows0 = np.stack([np.array([r.sample(float(t)) for t in np.arange(0, end, DT)]) for r in undelayed], axis=1)
+    assert min_pair_distance(rows0) < 2 * R
+
+
+def check_transport(ref, V, formation, obstacles, arena, goal):
+    times, rows = samples(ref, ref.duration)
+    cruise = DEFAULT_TRANSPORT.cruise_fraction * V_MAX
+    assert np.all(rows[:, :, 3] <= cruise + 1e-9)
+    assert np.all(np.abs(rows[:, :, 4]) <= DEFAULT_TRANSPORT.omega_fraction * W_MAX + 1e-9)
+    moving = (times > 0.5) & (times < ref.duration - 0.5)
+    assert np.all(rows[moving, :, 3] > 0)  # strictly forward for every robot
+    jumps = np.abs(np.diff(rows[:, :, :3], axis=0))
+    assert jumps[..., :2].max() <= V_MAX * DT + 1e-9 and jumps[..., 2].max() <= W_MAX * DT + 1e-9
+    # bounded accelerations: vdot is the reference point's bound scaled by the robot's speed
+    # factor (<= 2 here), and v really changes at the rate vdot says
+    accel = DEFAULT_TRANSPORT.accel
+    assert np.abs(rows[:, :, 5]).max() <= 2 * accel
+    assert np.abs(np.diff(rows[:, :, 3], axis=0) / DT).max() <= 2 * accel + 1e-9
+    assert np.abs(np.diff(rows[:, :, 4], axis=0) / DT).max() <= 0.1  # angular acceleration [rad/s^2]
+    # heading is the direction of motion (nonholonomic)
+    step = np.diff(rows[:, :, :2], axis=0)
+    going = np.hypot(step[..., 0], step[..., 1]) > 1e-4
+    err = np.angle(np.exp(1j * (np.arctan2(step[..., 1], step[..., 0]) - rows[:-1, :, 2])))
+    assert np.abs(err[going]).max() < 0.02
+    # rigid: pairwise robot distances and each robot's object-frame position are constant
+    for a, b in ((0, 1), (0, 2), (1, 2)):
+        d = np.hypot(*(rows[:, a, :2] - rows[:, b, :2]).T)
+        assert d.max() - d.min() < 1e-3
+    c0 = np.asarray(shapely.Polygon(V).centroid.coords[0])
+    poses = np.array([ref.object_pose(float(t)) for t in times])
+    for i in range(3):
+        rel = formation[i] - c0
+        c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
+        expect = poses[:, :2] + np.column_stack([c * rel[0] - s * rel[1], s * rel[0] + c * rel[1]])
+        assert np.abs(expect - rows[:, i, :2]).max() < 1e-3
+    assert np.allclose(poses[-1, :2], goal, atol=1e-6)
+    # the footprint stays clear of obstacles and walls
+    poly = shapely.Polygon(V)
+    box = shapely.box(0, 0, *arena)
+    for k in range(0, len(times), 25):
+        moved = shapely.affinity.translate(
+            shapely.affinity.rotate(poly, poses[k, 2], origin=tuple(c0), use_radians=True), *(poses[k, :2] - c0))
+        assert box.contains(moved)
+        discs = [shapely.Point(p).buffer(R) for p in rows[k, :, :2]]
+        for ob in obstacles:
+            obs = shapely.Point(ob["center"]).buffer(ob["radius"])
+            assert not obs.intersects(moved) and not any(obs.intersects(d) for d in discs)
+    # holds the final pose afterwards
+    late = ref.sample(ref.duration + 10.0)
+    assert np.allclose(late[:, :3], rows[-1, :, :3]) and np.all(late[:, 3:] == 0)
+    return rows
+
+
+@pytest.mark.parametrize("name", ["paper_convex", "paper_concave"])
+def test_paper_transport_reference(name):
+    V, obstacles, arena, _, goal, f, formation = paper_setup(name)
+    ref = plan_transport(formation, V, goal, obstacles, arena, R, V_MAX, W_MAX)
+    assert len(ref.path) == 2  # the paper's straight line (Eqs. 45-50)
+    rows = check_transport(ref, V, formation, obstacles, arena, goal)
+    assert np.ptp(rows[:, :, 2]) < 1e-9  # pure translation: headings constant
+    direction = goal - np.asarray(shapely.Polygon(V).centroid.coords[0])
+    assert np.allclose(ref.initial_headings, math.atan2(direction[1], direction[0]))
+
+
+def test_transport_turns_a_corner_with_every_robot_forward():
+    _, V, _, _, _, _ = load("paper_concave")
+    f = proper_points(V, R, (0, 1))
+    formation = f.points
+    obstacles = [{"center": [2.0, 3.2], "radius": 0.3}]
+    goal = np.array([2.5, 5.3])
+    ref = plan_transport(formation, V, goal, obstacles, (6.0, 6.5), R, V_MAX, W_MAX)
+    assert len(ref.path) >= 3  # it had to turn
+    rows = check_transport(ref, V, formation, obstacles, (6.0, 6.5), goal)
+    assert np.ptp(np.unwrap(rows[:, 0, 2])) > 0.3
+
+
+def test_too_sharp_corners_raise_no_path_error():
+    _, V, _, _, _, _ = load("paper_concave")
+    f = proper_points(V, R, (0, 1))
+    wall = {"vertices": [[0.0, 3.0], [4.0, 3.0], [4.0, 3.3], [0.0, 3.3]]}  # a hairpin round its end
+    with pytest.raises(NoPathError, match="re-form"):
+        plan_transport(f.points, V, [1.95, 5.3], [wall], (6.5, 6.5), R, V_MAX, W_MAX)
+
+
+def test_bad_input_is_a_value_error():
+    _, V, _, _, _, _ = load("paper_concave")
+    starts = np.array([[0.2, 1.7, 0.0], [0.2, 0.2, 0.0], [0.2, 1.0, 0.0]])
+    goals = np.array([[1.9, 1.8], [2.5, 1.0], [1.4, 1.0]])
+    with pytest.raises(ValueError, match="starts"):
+        plan_approach(starts[:, :2], goals, (0, 1), V, [], (4.5, 6.5))
+    with pytest.raises(ValueError, match="final_heading"):
+        plan_approach(starts, goals, (0, 1, 0, 1), V, [], (4.5, 6.5))
+    with pytest.raises(ValueError, match="formation_points"):
+        plan_transport(goals[:2], V, (1.95, 5.3), [], (4.5, 6.5))
+    with pytest.raises(ValueError, match="goal"):
+        plan_transport(goals, V, (1.95, math.nan), [], (4.5, 6.5))
+    with pytest.raises(ValueError, match="cruise_fraction"):
+        type(DEFAULT_TRANSPORT)(cruise_fraction=1.5)

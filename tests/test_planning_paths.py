@@ -1,0 +1,171 @@
+"""Geometry, Theta* / Lazy Theta* and the visibility-graph reference (issue 4)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+
+from controllers.planning import FreeSpace, NoPathError, plan_path, search, visibility_shortest_path
+from controllers.planning.geometry import Circle, inflate, parse_obstacle
+from controllers.planning.random_maps import BENCH_MAPS, RandomMapParams, random_map
+
+ARENA = (6.0, 6.0)
+CLEARANCE = 0.2
+
+
+def raw_geometry(obstacle) -> shapely.Geometry:
+    """The obstacle's true shape (a circle as a fine polygon inside the true disc is NOT
+    conservative, so circles are measured analytically in ``segment_clearance``)."""
+    return parse_obstacle(obstacle)
+
+
+def segment_clearance(path: np.ndarray, obstacles, arena=ARENA) -> float:
+    """Least exact distance [m] from the polyline to any obstacle or wall."""
+    line = shapely.LineString(path)
+    d = math.inf
+    for ob in obstacles:
+        geom = raw_geometry(ob)
+        if isinstance(geom, Circle):
+            d = min(d, line.distance(shapely.Point(geom.cx, geom.cy)) - geom.radius)
+        else:
+            d = min(d, line.distance(geom))
+    xs, ys = path[:, 0], path[:, 1]
+    return min(d, xs.min(), ys.min(), arena[0] - xs.max(), arena[1] - ys.max())
+
+
+def test_inflated_polygon_contains_the_true_offset():
+    square = {"vertices": [[1, 1], [2, 1], [2, 2], [1, 2]]}
+    disc = {"center": [4.0, 4.0], "radius": 0.5}
+    for ob in (square, disc):
+        geom = parse_obstacle(ob)
+        infl = inflate(geom, 0.3).polygon
+        ring = shapely.get_coordinates(infl.exterior)
+        # every chord midpoint and vertex of the inflated ring is at >= 0.3 from the obstacle
+        mids = 0.5 * (ring[1:] + ring[:-1])
+        for pts in (ring, mids):
+            if isinstance(geom, Circle):
+                d = np.hypot(pts[:, 0] - geom.cx, pts[:, 1] - geom.cy) - geom.radius
+            else:
+                d = shapely.distance(geom, shapely.points(pts))
+            assert d.min() >= 0.3 - 1e-9
+    # a plain shapely buffer is NOT conservative: its chords cut inside the offset
+    plain = parse_obstacle(square).buffer(0.3, quad_segs=8)
+    mids = 0.5 * (shapely.get_coordinates(plain.exterior)[1:] + shapely.get_coordinates(plain.exterior)[:-1])
+    assert shapely.distance(parse_obstacle(square), shapely.points(mids)).min() < 0.3 - 1e-4
+
+
+def test_grid_is_conservative_and_its_line_of_sight_implies_exact_clearance():
+    rng = np.random.default_rng(7)
+    obstacles, _, _ = random_map(rng)
+    space = FreeSpace([(ob, CLEARANCE) for ob in obstacles], ARENA, CLEARANCE, 0.05)
+    h = space.resolution
+    iy, ix = np.nonzero(~space.blocked)
+    tol = 1e-9  # floating-point round-off of (ix + 1) * h
+    boxes = shapely.box(ix * h + tol, iy * h + tol, (ix + 1) * h - tol, (iy + 1) * h - tol)
+    # every free cell square lies in the exact free space
+    assert np.all(shapely.covers(space.free, boxes))
+    # grid line of sight => exact clearance, on random segments between free points
+    pts = rng.uniform(0.2, 5.8, (600, 2))
+    ok_grid = np.array([space.grid_line_of_sight(*(a / h).tolist(), *(b / h).tolist())
+                        for a, b in zip(pts[::2], pts[1::2])])
+    exact = space.segments_clear(pts[::2], pts[1::2])
+    assert ok_grid.sum() >= 20  # the test has teeth: many segments pass the grid test
+    assert np.all(exact[ok_grid])
+
+
+def test_straight_line_on_an_empty_map_keeps_start_and_goal_exactly():
+    start, goal = (0.3137, 0.4411), (5.4419, 5.1203)
+    for algorithm in ("theta", "lazy"):
+        path = plan_path(start, goal, [], clearance=0.2, arena=ARENA, resolution=0.05, algorithm=algorithm)
+        assert path.shape == (2, 2)
+        assert tuple(path[0]) == start and tuple(path[-1]) == goal
+
+
+def test_path_around_a_wall_is_near_optimal_with_exact_endpoints():
+    wall = {"vertices": [[2.9, 0.0], [3.1, 0.0], [3.1, 4.5], [2.9, 4.5]]}
+    start, goal = (1.0, 1.0), (5.0, 1.0)
+    space = FreeSpace([(wall, CLEARANCE)], ARENA, CLEARANCE, 0.05)
+    for algorithm in ("theta", "lazy"):
+        result = search(space, start, goal, algorithm)
+        _, best = visibility_shortest_path(space, start, goal)
+        assert tuple(result.path[0]) == start and tuple(result.path[-1]) == goal
+        assert result.length <= best * 1.002
+        assert segment_clearance(result.path, [wall]) >= CLEARANCE - 1e-9
+
+
+def test_no_corner_cutting_between_diagonal_blocked_cells():
+    # Two squares meeting at one corner (2, 2), zero clearance. The straight start-goal segment
+    # crosses square a; the shortest exact path squeezes through the corner point (1.89 m). The
+    # grid search must not cut between the two diagonal blocked cells there: it goes round.
+    a = {"vertices": [[1.0, 1.0], [2.0, 1.0], [2.0, 2.0], [1.0, 2.0]]}
+    b = {"vertices": [[2.0, 2.0], [3.0, 2.0], [3.0, 3.0], [2.0, 3.0]]}
+    space = FreeSpace([(a, 0.0), (b, 0.0)], ARENA, 0.0, 0.05)
+    h = space.resolution
+    assert not space.grid_line_of_sight(1.5 / h, 2.5 / h, 2.5 / h, 1.5 / h)
+    assert space.grid_line_of_sight(1.5 / h, 2.5 / h, 1.9 / h, 2.5 / h)
+    start, goal = (1.2, 2.5), (2.5, 1.2)
+    _, through_corner = visibility_shortest_path(space, start, goal)
+    assert through_corner == pytest.approx(2 * math.hypot(0.8, 0.5))
+    for algorithm in ("theta", "lazy"):
+        result = search(space, start, goal, algorithm, refine=False)
+        assert result.length > through_corner + 0.5
+        assert shapely.LineString(result.path).distance(shapely.Point(2.0, 2.0)) > 0.0
+
+
+def test_walled_off_goal_raises_no_path_error():
+    ring = shapely.Point(4.0, 4.0).buffer(1.0).difference(shapely.Point(4.0, 4.0).buffer(0.7))
+    for algorithm in ("theta", "lazy"):
+        with pytest.raises(NoPathError):
+            plan_path((1.0, 1.0), (4.0, 4.0), [ring], clearance=0.1, arena=ARENA, algorithm=algorithm)
+    with pytest.raises(NoPathError, match="not in free space"):
+        plan_path((1.0, 1.0), (4.0, 4.0), [{"center": [4.0, 4.1], "radius": 0.3}], clearance=0.2)
+
+
+def test_bad_input_is_a_value_error():
+    with pytest.raises(ValueError, match="radius"):
+        plan_path((1, 1), (2, 2), [{"center": [3, 3], "radius": -1}])
+    with pytest.raises(ValueError, match="algorithm"):
+        plan_path((1, 1), (2, 2), [], algorithm="astar")
+    with pytest.raises(ValueError, match="arena"):
+        plan_path((1, 1), (2, 2), [], arena=(6.0, -1.0))
+    with pytest.raises(ValueError, match="resolution"):
+        plan_path((1, 1), (2, 2), [], resolution=0.0)
+
+
+def test_quality_and_clearance_over_50_random_maps():
+    """Mean <= 1.01 x and worst <= 1.03 x the visibility-graph optimum, every path clear; Lazy
+    Theta* matches Theta*'s quality with fewer line-of-sight checks."""
+    rng = np.random.default_rng(2024)
+    ratios = {"theta": [], "lazy": []}
+    los = {"theta": [], "lazy": []}
+    for _ in range(50):
+        obstacles, start, goal = random_map(rng, BENCH_MAPS)
+        space = FreeSpace([(ob, CLEARANCE) for ob in obstacles], ARENA, CLEARANCE, 0.05)
+        _, best = visibility_shortest_path(space, start, goal)
+        for algorithm in ("theta", "lazy"):
+            result = search(space, start, goal, algorithm)
+            assert np.array_equal(result.path[0], start) and np.array_equal(result.path[-1], goal)
+            assert segment_clearance(result.path, obstacles) >= CLEARANCE - 1e-9
+            ratios[algorithm].append(result.length / best)
+            los[algorithm].append(result.los_checks)
+    for algorithm in ("theta", "lazy"):
+        r = np.array(ratios[algorithm])
+        assert r.min() >= 1.0 - 1e-9  # the reference really is the optimum
+        assert r.mean() <= 1.01 and r.max() <= 1.03
+    assert abs(np.mean(ratios["lazy"]) - np.mean(ratios["theta"])) <= 0.002
+    assert np.mean(los["lazy"]) < 0.4 * np.mean(los["theta"])
+
+
+def test_random_maps_are_seeded_and_respect_the_gap_filter():
+    params = RandomMapParams(n_obstacles=6)
+    a = random_map(np.random.default_rng(3), params)
+    b = random_map(np.random.default_rng(3), params)
+    assert a[0] == b[0] and np.array_equal(a[1], b[1]) and np.array_equal(a[2], b[2])
+    polys = [inflate(parse_obstacle(ob), params.clearance).polygon for ob in a[0]]
+    for i in range(len(polys)):
+        for j in range(i + 1, len(polys)):
+            d = polys[i].distance(polys[j])
+            assert d == 0.0 or d >= params.min_gap
