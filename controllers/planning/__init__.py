@@ -11,7 +11,7 @@ No simulator imports: shapely, numpy, networkx and heapq only.
 """
 
 from .approach import ApproachPlan, plan_approach
-from .formation import Formation, NoFormationError, assign_robots, proper_points
+from .formation import Formation, NoFormationError, assign_robots, proper_points, ranked_formations
 from .geometry import FreeSpace
 from .theta_star import NoPathError, SearchResult, plan_path, search
 from .transport import TransportReference, plan_transport
@@ -30,6 +30,7 @@ __all__ = [
     "plan_path",
     "plan_transport",
     "proper_points",
+    "ranked_formations",
     "search",
     "visibility_shortest_path",
 ]

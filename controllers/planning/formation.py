@@ -237,7 +237,8 @@ def proper_points(vertices: Sequence[Sequence[float]], robot_radius: float = PAP
                   delta: float = PAPER_FORMATION.delta, min_push: float = PAPER_FORMATION.min_push,
                   obstacle_margin: float = PAPER_FORMATION.obstacle_margin,
                   starts: np.ndarray | None = None, k_min: float = PAPER_FORMATION.k_min) -> Formation:
-    """The feasible formation whose transport direction u best matches ``direction``.
+    """The feasible formation whose transport direction u best matches ``direction``: the first
+    of :func:`ranked_formations` (same arguments).
 
     Args:
         vertices: the object's corners [m], any winding.
@@ -249,6 +250,23 @@ def proper_points(vertices: Sequence[Sequence[float]], robot_radius: float = PAP
         k, delta, min_push, k_min: see :class:`FormationParams`.
         starts: optional (3, 2) robot positions [m]; breaks ties by total straight distance of the
             best assignment.
+
+    Raises:
+        NoFormationError: no candidate is feasible.
+    """
+    return ranked_formations(vertices, robot_radius, direction, obstacles, arena, k, delta, min_push,
+                             obstacle_margin, starts, k_min)[0]
+
+
+def ranked_formations(vertices: Sequence[Sequence[float]], robot_radius: float = PAPER_ROBOT.radius,
+                      direction: Sequence[float] = (1.0, 0.0), obstacles: Sequence = (),
+                      arena: Sequence[float] | None = None, k: float = PAPER_FORMATION.k,
+                      delta: float = PAPER_FORMATION.delta, min_push: float = PAPER_FORMATION.min_push,
+                      obstacle_margin: float = PAPER_FORMATION.obstacle_margin,
+                      starts: np.ndarray | None = None, k_min: float = PAPER_FORMATION.k_min) -> list[Formation]:
+    """Every feasible formation, best first (see :func:`proper_points` for the arguments and the
+    order: u closest to ``direction``, then the least total distance from ``starts``), so that a
+    caller whose later planning fails for the best one can fall back on the next.
 
     Raises:
         NoFormationError: no candidate is feasible.
@@ -277,7 +295,7 @@ def proper_points(vertices: Sequence[Sequence[float]], robot_radius: float = PAP
         raise NoFormationError(
             f"no feasible formation for this object (R={robot_radius} m, k={k} m): every candidate's robot discs "
             "overlap the object, an obstacle, a wall or each other, or its followers do not push along u")
-    return min(scored, key=lambda t: t[:3])[3]
+    return [t[3] for t in sorted(scored, key=lambda t: t[:3])]
 
 
 def assign_robots(starts: np.ndarray, points: np.ndarray, obstacles: Sequence = (), arena: Sequence[float] = (6.0, 6.0),
@@ -316,4 +334,4 @@ def assign_robots(starts: np.ndarray, points: np.ndarray, obstacles: Sequence = 
 
 
 __all__ = ["Formation", "FormationParams", "KINDS", "NoFormationError", "PAPER_FORMATION", "assign_robots",
-           "ccw_vertices", "formation_candidates", "formation_clearances", "proper_points"]
+           "ccw_vertices", "formation_candidates", "formation_clearances", "proper_points", "ranked_formations"]

@@ -62,6 +62,9 @@ class TransportParams:
     """Extra clearance of the footprint from obstacles and walls [m]."""
     ds: float = 0.005
     """Arc-length sampling step of the reference [m]."""
+    lead_in_tolerance: float = math.radians(10.0)
+    """With a ``lead_in`` direction u: if u and the direction to the goal differ by more than
+    this [rad], the path starts with a straight leg along u and turns toward the goal."""
 
     def __post_init__(self) -> None:
         for name in ("cruise_fraction", "omega_fraction", "accel", "ds"):
@@ -272,6 +275,30 @@ def _centreline(path: np.ndarray, b_max: float, params: TransportParams) -> tupl
     return tuple(np.concatenate(a) for a in (s_out, x_out, y_out, psi_out, k_out))
 
 
+def _lead_in_path(c0: np.ndarray, u: np.ndarray, goal: np.ndarray, space: FreeSpace, b_max: float,
+                  params: TransportParams) -> np.ndarray:
+    """``[c0, c0 + l u, ..., goal]``: a straight leg along ``u`` as long as the turn toward the
+    rest of the path needs, then straight (or Theta*) to the goal; ``NoPathError`` if blocked."""
+    length = 0.0
+    for _ in range(6):  # the turn angle depends on where the leg ends: iterate to a fixed point
+        P = c0 + length * u
+        d = goal - P
+        theta = math.atan2(u[0] * d[1] - u[1] * d[0], float(u @ d))
+        need = _turn_length(theta, b_max, params)[1] + params.ds
+        if need <= length + 1e-6:
+            break
+        length = need
+    P = c0 + length * u
+    if not (space.point_clear(c0) and space.point_clear(P) and space.segment_clear(c0, P)):
+        raise NoPathError("the lead-in leg along the formation's direction is blocked")
+    if space.segment_clear(P, goal):
+        rest = np.array([P, goal])
+    else:
+        rest = shortcut(space, search(space, P, goal, refine=False).path)
+    path = np.vstack([c0[None], rest])
+    return merge_corners(path, space, b_max, params) if len(path) > 3 else path
+
+
 def _body_offsets(pts: np.ndarray, c0: np.ndarray, psi0: float) -> tuple[np.ndarray, np.ndarray]:
     """Robots' offsets (a ahead, b left) [m] from c0 in the frame of heading ``psi0``."""
     rel = pts - c0
@@ -289,8 +316,15 @@ def plan_transport(formation_points: np.ndarray, object_vertices: Sequence[Seque
                    obstacles: Sequence = (), arena: Sequence[float] = (6.0, 6.0),
                    robot_radius: float = PAPER_ROBOT.radius, v_max: float = PAPER_ROBOT.v_max,
                    omega_max: float = PAPER_ROBOT.omega_max, resolution: float = 0.05,
-                   params: TransportParams = DEFAULT_TRANSPORT) -> TransportReference:
+                   params: TransportParams = DEFAULT_TRANSPORT, lead_in: Sequence[float] | None = None) -> TransportReference:
     """Time-parameterised reference of the rigid formation from its current pose to ``goal``.
+
+    ``lead_in`` (optional, a 2-vector): the formation's transport direction u. The followers push
+    along u, so a formation cannot start moving at a large angle to it (contact friction holds
+    only within its friction cone); when the goal lies more than ``params.lead_in_tolerance``
+    off u, the path starts with a straight leg along u just long enough for a smooth turn toward
+    the goal (and is then straight, or a Theta* path, to the goal), all checked with the
+    footprint's circumradius.
 
     Args:
         formation_points: (3, 2) robot positions in robot order [m] (at their proper points).
@@ -317,8 +351,16 @@ def plan_transport(formation_points: np.ndarray, object_vertices: Sequence[Seque
     pieces = _footprint(V, pts, R)
     rho = max(float(np.max(np.hypot(*(shapely.get_coordinates(p) - c0).T))) for p in pieces)  # circumradius
     margin = params.clearance_margin
+    rho = max(float(np.max(np.hypot(*(shapely.get_coordinates(p) - c0).T))) for p in pieces)
+    lead = None if lead_in is None else np.asarray(lead_in, dtype=float) / float(np.hypot(*lead_in))
+    to_goal = goal - c0
+    off_axis = lead is not None and float(np.hypot(*to_goal)) > 1e-9 and \
+        math.acos(max(-1.0, min(1.0, float(lead @ to_goal) / float(np.hypot(*to_goal))))) > params.lead_in_tolerance
     if float(np.hypot(*(goal - c0))) < 1e-9:
         path = np.array([c0, goal])
+    elif off_axis:
+        space = FreeSpace([(ob, rho + margin) for ob in obstacles], arena, rho + margin, resolution)
+        path = _lead_in_path(c0, lead, goal, space, _lateral_extent(pts, c0, np.array([c0, c0 + lead])), params)
     elif _straight_clear(pieces, goal - c0, obstacles, arena, margin):
         path = np.array([c0, goal])
     else:

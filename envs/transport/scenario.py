@@ -518,6 +518,11 @@ class RandomScenarioParams:
     """Object shape families to draw from, uniformly (a subset of ``RANDOM_KINDS``)."""
     object_size: tuple[float, float] = (0.4, 1.0)
     """Range of the object's size across: twice its circumradius about the centroid [m]."""
+    concave_min_size: float = 0.55
+    """Smallest size across of a concave (L, T, U, notched) object [m]. Smaller ones have arms
+    and notches narrower than a robot, and no formation of the paper's method (two followers
+    and a leader, all touching the object from outside) fits them: with 0.15 m robots, 29 of
+    the first 300 draws with the 0.4 m lower bound had none, all of them below 0.52 m."""
     convex_corners: tuple[int, int] = (3, 8)
     """Range (inclusive) of the corner count of a convex object [-]."""
     object_mass: tuple[float, float] = (2.0, 4.0)
@@ -567,6 +572,9 @@ class RandomScenarioParams:
             raise ValueError(f"RandomScenarioParams.kinds must be a non-empty subset of "
                              f"{RANDOM_KINDS}, got {self.kinds}")
         check_range("object_size", 1e-3)
+        if not (math.isfinite(self.concave_min_size) and 0 < self.concave_min_size <= self.object_size[1]):
+            raise ValueError("RandomScenarioParams.concave_min_size must lie in (0, object_size[1]] [m], "
+                             f"got {self.concave_min_size!r}")
         check_range("convex_corners", 3, integer=True)
         check_range("object_mass", 1e-6)
         check_range("object_friction", 0.0)
@@ -811,7 +819,8 @@ def random_scenario(rng: np.random.Generator, *, robot_radius: float,
             template = _convex_template(rng, corners)
         else:
             template = _concave_template(rng, kind)
-        size = rng.uniform(*params.object_size)
+        low = params.object_size[0] if kind == "convex" else max(params.object_size[0], params.concave_min_size)
+        size = rng.uniform(low, params.object_size[1])
         local = _place(template, rng, size)
         footprint = 0.5 * size + 2 * R + params.margin  # rho
         clearance = footprint + params.margin

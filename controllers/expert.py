@@ -1,0 +1,353 @@
+"""The scripted expert: the paper's three processes as a state machine driving the env's robots.
+
+Phases (``ExpertPolicy.phase``), after Dai, Qian, Lee (2018) Section 3:
+
+1. ``"calculate"`` (Section 3.1): plan the object's route to the goal, take the direction of its
+   first leg, compute the proper points for it (Eqs. 4-25, ``proper_points``), assign the robots
+   by least total path length with the leader pinned (``assign_robots``), plan the rigid
+   formation's transport reference (Section 3.3, ``plan_transport``) and the robots' timed,
+   mutually collision-free Theta* approaches to the proper points (Section 3.2,
+   ``plan_approach``), ending facing the transport reference's initial headings.
+2. ``"approach"``: track the approach references.
+3. ``"transport"``: track the formation's transport reference until the env reports success.
+
+Each phase's per-robot reference rows (x, y, theta, v, omega, vdot) go through the kinematic
+sliding-mode controller (Eqs. 26-36) to (v, omega); in torque mode the adaptive integral
+sliding-mode controller (Eqs. 37-44) turns them into wheel torques. Planning runs only at phase
+changes; a control step costs well under 1 ms (``experiments/bench_expert.py``).
+
+Re-planning (back to ``"calculate"``, ``ExpertPolicy.replans`` counts them) when transport goes
+wrong: a follower has lost contact with the object for ``contact_timeout``; a robot is farther
+than ``stuck_distance`` from its reference (stuck or shoved); the object's centroid drifts more
+than ``drift_distance`` from its reference or turns ``drift_angle`` off it; or the reference
+ended and the object is not at the goal. When planning fails from where the robots stand (for
+example a robot pressed against the object inside the planner's inflated geometry), the robots
+back away for ``backoff_time`` and planning is tried again.
+
+The expert reads the world only through ``env.unwrapped.snapshot()`` (the env's documented
+privileged interface): never pymunk objects, never observation slices.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import shapely
+
+from envs.transport.snapshot import Snapshot
+
+from .dynamic import AdaptiveISMC
+from .kinematic import kinematic_smc, wrap_angle
+from .planning import NoFormationError, NoPathError, assign_robots, plan_approach, plan_path, plan_transport, ranked_formations
+from .planning.approach import DEFAULT_APPROACH, ApproachParams
+from .planning.formation import PAPER_FORMATION, FormationParams
+from .planning.transport import DEFAULT_TRANSPORT, TransportParams
+from .presets import ControllerPreset, get_preset
+
+PHASES = ("calculate", "approach", "transport", "backoff")
+
+
+@dataclasses.dataclass(frozen=True)
+class ExpertParams:
+    """Settings of the scripted expert."""
+
+    preset: str = "tuned"
+    """Controller preset (``controllers.presets``): ``"tuned"`` or ``"paper"``."""
+    formation: FormationParams = PAPER_FORMATION
+    """Proper-point construction (k, delta, margins)."""
+    approach: ApproachParams = DEFAULT_APPROACH
+    """Approach reference limits and margins."""
+    transport: TransportParams = DEFAULT_TRANSPORT
+    """Transport reference limits and margins."""
+    resolution: float = 0.05
+    """Planning grid cell [m]."""
+    settle_time: float = 1.0
+    """Extra time after the approach reference ends before transport starts [s]."""
+    arrival_tolerance: float = 0.03
+    """Largest position error [m] at which a robot counts as on its proper point."""
+    contact_timeout: float = 4.0
+    """A follower without object contact this long during transport triggers a re-plan [s]."""
+    stuck_distance: float = 0.15
+    """A robot this far from its reference triggers a re-plan [m]."""
+    drift_distance: float = 0.12
+    """The object's centroid this far from its reference triggers a re-plan [m]."""
+    drift_angle: float = 0.35
+    """The object's rotation this far from its reference triggers a re-plan [rad]."""
+    overtime: float = 5.0
+    """After the transport reference ends, wait this long for success before re-planning [s]."""
+    backoff_time: float = 2.0
+    """Reverse for this long when planning fails, then try again [s]."""
+    backoff_speed: float = 0.5
+    """Reverse speed as a fraction of v_max [-]."""
+    stage_turns: tuple[float, ...] = (math.radians(90.0), math.radians(60.0), math.radians(35.0))
+    """Turns tried, in order, for a re-orienting stage when no formation can go for the goal [rad]."""
+    stage_leg: float = 1.0
+    """Length of each straight leg of a re-orienting stage (lead-in, exit) [m]."""
+    max_candidates: int = 12
+    """Formations tried, best first, until one has transport and approach plans."""
+    straight_push_angle: float = math.radians(25.0)
+    """Largest angle between u and the goal direction at which the followers may push straight
+    for the goal when a lead-in leg along u is blocked [rad] (inside the robot-object friction
+    cone, atan 0.5 = 26.6 deg)."""
+
+    def __post_init__(self) -> None:
+        get_preset(self.preset)  # validates the name
+        if not (isinstance(self.max_candidates, int) and self.max_candidates >= 1):
+            raise ValueError(f"ExpertParams.max_candidates must be an integer >= 1, got {self.max_candidates!r}")
+        for name in ("resolution", "settle_time", "arrival_tolerance", "contact_timeout", "stuck_distance",
+                     "drift_distance", "drift_angle", "overtime", "backoff_time", "backoff_speed", "straight_push_angle"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f"ExpertParams.{name} must be finite and > 0, got {value!r}")
+
+
+class PlanningError(RuntimeError):
+    """No formation, approach or transport plan could be made from the current state."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Plan:
+    """The output of the calculate phase, kept for plots and debugging."""
+
+    proper_points: np.ndarray
+    """(3, 2) proper points in robot order (robot i's point is row i) [m]."""
+    kind: str
+    """Formation kind: ``same_edge``, ``different_edges`` or ``notch``."""
+    direction: np.ndarray
+    """(2,) unit transport direction u of the first leg."""
+    approach: object
+    """``controllers.planning.ApproachPlan``."""
+    transport: object
+    """``controllers.planning.TransportReference``."""
+    final: bool = True
+    """Whether the transport reference ends at the goal (else it is a re-orienting stage)."""
+
+
+class ExpertPolicy:
+    """The paper's method as a policy with SB3's ``predict`` signature.
+
+    Args:
+        env: the env (parallel or AEC); only ``env.unwrapped.snapshot()`` is ever called.
+        params: ``ExpertParams``.
+
+    Attributes read by evaluation and plots: ``phase``, ``plans`` (every ``Plan`` made this
+    episode), ``replans``, ``transport_errors`` (per transport step, the (3,) robot position
+    errors to the reference [m]), ``log`` (per step: time, phase, poses, reference rows).
+    """
+
+    def __init__(self, env, params: ExpertParams = ExpertParams()):
+        self._source = env.unwrapped
+        if not callable(getattr(self._source, "snapshot", None)):
+            raise TypeError("ExpertPolicy needs an env whose unwrapped form has snapshot()")
+        self.params = params
+        self.preset: ControllerPreset = get_preset(params.preset)
+        self._ismc: AdaptiveISMC | None = None
+        self.reset()
+
+    # ------------------------------------------------------------------ interface
+    def reset(self) -> None:
+        """Forget the episode: back to the calculate phase."""
+        self.phase = "calculate"
+        self.plans: list[Plan] = []
+        self.replans = 0
+        self.replan_reasons: list[tuple[float, str]] = []
+        """(time [s], why) for every re-plan, including failed planning attempts."""
+        self.transport_errors: list[np.ndarray] = []
+        self.log: list[dict] = []
+        self._phase_start = 0.0
+        self._no_contact = np.zeros(3)
+        self._followers: list[int] = []
+        if self._ismc is not None:
+            self._ismc.reset()
+
+    def predict(self, observation=None, state=None, episode_start=None, deterministic: bool = True):
+        """(3, 2) actions in [-1, 1] for the three robots, in agent order, and ``state`` unchanged.
+        ``episode_start`` true (or any entry true) resets the state machine; the observation is
+        not used: the expert reads the env's snapshot."""
+        if episode_start is not None and bool(np.any(episode_start)):
+            self.reset()
+        return self.act(self._source.snapshot()), state
+
+    def act(self, snap: Snapshot) -> np.ndarray:
+        """Actions for the snapshot's state (see ``predict``)."""
+        rp = snap.robot_params
+        if self._ismc is None or self._ismc.robot != rp:
+            self._ismc = AdaptiveISMC(self.preset.dynamic, robot=rp, n_robots=3)
+        if snap.step == 0 and self.log:
+            self.reset()
+        if self.phase == "calculate":
+            self._calculate(snap)
+        rows = self._reference(snap)
+        if rows is None:  # backing off
+            v = np.full(3, -self.params.backoff_speed * rp.v_max)
+            w = np.zeros(3)
+        else:
+            v, w = kinematic_smc(snap.robot_poses, rows[:, :3], rows[:, 3], rows[:, 4], rows[:, 5], self.preset.kinematic)
+        self.log.append({"time": snap.time, "phase": self.phase, "poses": snap.robot_poses.copy(),
+                         "reference": None if rows is None else rows.copy()})
+        if snap.action_mode == "velocity":
+            action = np.column_stack([v / rp.v_max, w / rp.omega_max])
+        else:
+            tau = self._ismc.step(np.column_stack([v, w]), snap.robot_velocities, snap.control_dt)
+            action = tau / rp.tau_max
+        return np.clip(action, -1.0, 1.0).astype(np.float32)
+
+    # ------------------------------------------------------------------ phases
+    def _start(self, phase: str, snap: Snapshot) -> None:
+        self.phase = phase
+        self._phase_start = snap.time
+        self._no_contact[:] = 0.0
+
+    def _reference(self, snap: Snapshot) -> np.ndarray | None:
+        p = self.params
+        tau = snap.time - self._phase_start
+        if self.phase == "backoff":
+            if tau >= p.backoff_time:
+                self.phase = "calculate"
+                self._calculate(snap)
+                return self._reference(snap)
+            return None
+        plan = self.plans[-1]
+        if self.phase == "approach":
+            rows = plan.approach.sample(tau)
+            error = np.hypot(*(snap.robot_poses[:, :2] - rows[:, :2]).T)
+            if tau >= plan.approach.duration + p.settle_time and np.all(error <= p.arrival_tolerance) \
+                    or tau >= plan.approach.duration + 10 * p.settle_time:
+                self._start("transport", snap)
+                self._object_phi0 = float(snap.object_pose[2])
+                return self._reference(snap)
+            return rows
+        # transport
+        ref = plan.transport
+        if not plan.final and tau >= ref.duration + p.settle_time:
+            self._calculate(snap)  # the re-orienting stage is done: plan again from here
+            return self._reference(snap)
+        rows = ref.sample(tau)
+        error = np.hypot(*(snap.robot_poses[:, :2] - rows[:, :2]).T)
+        self.transport_errors.append(error)
+        if self._transport_failed(snap, ref, tau, error):
+            self.replans += 1
+            self.transport_errors.pop()
+            self._calculate(snap)
+            return self._reference(snap)
+        return rows
+
+    def _transport_failed(self, snap: Snapshot, ref, tau: float, error: np.ndarray) -> bool:
+        p = self.params
+        touching = snap.robot_object_contact
+        for i in self._followers:
+            self._no_contact[i] = 0.0 if touching[i] else self._no_contact[i] + snap.control_dt
+        obj = ref.object_pose(tau)
+        reasons = {
+            "contact lost": bool(np.any(self._no_contact >= p.contact_timeout)),
+            "robot off reference": bool(np.any(error > p.stuck_distance)),
+            "object drift": bool(np.hypot(*(snap.object_pose[:2] - obj[:2])) > p.drift_distance),
+            "object turned": abs(wrap_angle(snap.object_pose[2] - self._object_phi0 - obj[2])) > p.drift_angle,
+            "reference ended": tau > ref.duration + p.overtime,
+        }
+        failed = [name for name, hit in reasons.items() if hit]
+        if failed:
+            self.replan_reasons.append((snap.time, ", ".join(failed)))
+        return bool(failed)
+
+    def _calculate(self, snap: Snapshot) -> None:
+        """Section 3.1 plus the plans of 3.2 and 3.3; on failure, back off and retry later."""
+        try:
+            plan = self._make_plan(snap)
+        except (NoFormationError, NoPathError, PlanningError) as err:
+            self.replan_reasons.append((snap.time, f"planning failed: {err}"))
+            self._start("backoff", snap)
+            return
+        self.plans.append(plan)
+        self._followers = [i for i in range(3) if self._roles[i] != 0]
+        self._start("approach", snap)
+
+    def _plan_transport(self, formation, vertices, goal, obstacles, snap: Snapshot):
+        """``(reference, final)``: the formation's transport reference (rows in the formation's
+        point order) and whether it ends at the goal.
+
+        Tried in turn: to the goal with a lead-in leg along u when the goal lies off u; straight
+        for the goal when u is within ``straight_push_angle`` of it; else a stage that leads in
+        along u and turns toward the goal by at most ``stage_turns`` (then the expert re-plans
+        from where the stage ends, with the object turned by that much).
+        """
+        p, rp = self.params, snap.robot_params
+        rest = (obstacles, snap.arena, rp.radius, rp.v_max, rp.omega_max, p.resolution, p.transport)
+        u = np.asarray(formation.direction, dtype=float)
+        try:
+            return plan_transport(formation.points, vertices, goal, *rest, lead_in=u), True
+        except NoPathError as err:
+            first = err
+        centroid = snap.object_pose[:2]
+        to_goal = goal - centroid
+        if float(u @ to_goal) >= math.cos(p.straight_push_angle) * float(np.hypot(*to_goal)):
+            try:
+                return plan_transport(formation.points, vertices, goal, *rest), True
+            except NoPathError:
+                pass
+        side = 1.0 if u[0] * to_goal[1] - u[1] * to_goal[0] >= 0 else -1.0
+        misalign = math.acos(max(-1.0, min(1.0, float(u @ to_goal) / float(np.hypot(*to_goal)))))
+        for turn in p.stage_turns:
+            phi = side * min(turn, misalign)
+            leg = p.stage_leg
+            exit_dir = np.array([math.cos(phi) * u[0] - math.sin(phi) * u[1], math.sin(phi) * u[0] + math.cos(phi) * u[1]])
+            stage_goal = centroid + leg * u + leg * exit_dir
+            try:
+                return plan_transport(formation.points, vertices, stage_goal, *rest, lead_in=u), False
+            except (NoPathError, ValueError):
+                continue
+        raise first
+
+    def _make_plan(self, snap: Snapshot) -> Plan:
+        p = self.params
+        rp = snap.robot_params
+        R = rp.radius
+        obstacles = snap.obstacle_dicts()
+        vertices = np.asarray(snap.object_vertices)
+        centroid = snap.object_pose[:2]
+        goal = snap.goal
+        to_goal = goal - centroid
+        if np.hypot(*to_goal) < 1e-9:
+            raise PlanningError("the object is at the goal")
+        # The wanted direction: the first leg of the object's route, planned with the footprint's
+        # size (object circumradius + a robot diameter) as clearance; straight to the goal if
+        # that fails (plan_transport makes the exact check).
+        rho = float(np.max(np.hypot(*(vertices - centroid).T))) + 2 * R
+        try:
+            route = plan_path(centroid, goal, obstacles, clearance=rho, arena=snap.arena, resolution=p.resolution)
+            direction = route[1] - route[0]
+        except NoPathError:
+            direction = to_goal
+        # Candidates of the paper's construction on the object, then (for a concave object) on its
+        # convex hull: followers that bridge a concavity push on the corners beside it.
+        f = p.formation
+        ranked = []
+        hull = np.asarray(shapely.Polygon(vertices).convex_hull.exterior.coords[:-1])
+        for outline in (vertices, hull) if len(hull) < len(vertices) else (vertices,):
+            try:
+                ranked += ranked_formations(outline, R, direction, obstacles=obstacles, arena=snap.arena, k=f.k,
+                                            delta=f.delta, min_push=f.min_push, obstacle_margin=f.obstacle_margin,
+                                            k_min=f.k_min)
+            except NoFormationError as err:
+                last = err
+        if not ranked:
+            raise last
+        errors = []
+        for formation in ranked[:p.max_candidates]:
+            try:
+                transport, final = self._plan_transport(formation, vertices, goal, obstacles, snap)
+                perm = assign_robots(snap.robot_poses, formation.points, obstacles, snap.arena, vertices, R,
+                                     pin_leader=True, resolution=p.resolution)
+                points = formation.points[list(perm)]
+                rows = transport.rows[:, list(perm)]  # the reference in robot order
+                transport = dataclasses.replace(transport, rows=rows)
+                approach = plan_approach(snap.robot_poses, points, transport.initial_headings, vertices, obstacles,
+                                         snap.arena, R, rp.v_max, rp.omega_max, p.resolution, p.approach)
+            except NoPathError as err:
+                errors.append(str(err))
+                continue
+            self._roles = list(perm)
+            return Plan(points, formation.kind, formation.direction, approach, transport, final)
+        raise PlanningError("; ".join(errors[:3]))

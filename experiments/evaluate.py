@@ -1,0 +1,218 @@
+"""One evaluation command for every policy (expert, random, and learned ones with --model).
+
+    python -m experiments.evaluate --policy expert --scenario paper_concave --episodes 20 --seed 0 \\
+        --out results.json [--render run.gif] [--action-mode torque]
+
+Episode i is reset with seed ``--seed + i`` (with ``--scenario random`` that draws scenario i).
+Every policy goes through the same loop and answers ``predict(observation, state,
+episode_start, deterministic)`` (``controllers.policy``).
+
+The JSON written to ``--out`` (all times in seconds, lengths in metres):
+
+* ``episodes``, ``success_rate``, ``mean_episode_time_s``;
+* ``mean_tracking_rmse_m``: RMS position error of all robots to their reference during the
+  transport phase (null for policies with no reference), ``max_tracking_error_m`` (null too);
+* ``collisions``: new robot/object contacts with obstacles and walls, summed over episodes;
+* ``mean_control_ms``: wall-clock time per ``predict`` call (the only non-deterministic figure);
+* ``per_episode``: the same fields per episode plus ``seed``, ``scenario``, ``kind``, ``steps``,
+  ``final_goal_distance_m``, ``replans`` (expert), and ``phase`` (expert, at the end);
+* ``policy``, ``scenario``, ``action_mode``, ``seed``, ``command``.
+
+Bad arguments (unknown policy, missing file, invalid scenario) print one line and exit 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import pathlib
+import sys
+import time
+
+import numpy as np
+
+from envs import transport_v0
+
+POLICIES = ("expert", "random")
+BUILTIN_SCENARIOS = ("paper_convex", "paper_concave", "random")
+
+
+class UsageError(Exception):
+    """A bad command-line argument."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, not usage + traceback
+        raise UsageError(message)
+
+
+def make_policy(name: str, env, seed: int, model: pathlib.Path | None):
+    """The policy called ``name`` for ``env`` (see ``POLICIES``)."""
+    if name == "expert":
+        from controllers.expert import ExpertPolicy
+
+        return ExpertPolicy(env)
+    if name == "random":
+        from controllers.policy import RandomPolicy
+
+        return RandomPolicy(np.random.default_rng(seed))
+    raise UsageError(f"unknown policy {name!r}; choose one of {', '.join(POLICIES)}")
+
+
+def run_episode(env, policy, seed: int, frames: list | None = None, frame_every: int = 5) -> dict:
+    """One episode; returns its metrics (see the module docstring)."""
+    obs, _ = env.reset(seed=seed)
+    agents = env.possible_agents
+    episode_start = True
+    state = None
+    control_s, steps, info = 0.0, 0, {}
+    start = env.unwrapped.snapshot()
+    if frames is not None:
+        frames.append(env.render())
+    while env.agents:
+        batch = np.stack([obs[a] for a in agents])
+        tic = time.perf_counter()
+        actions, state = policy.predict(batch, state=state, episode_start=episode_start, deterministic=True)
+        control_s += time.perf_counter() - tic
+        episode_start = False
+        obs, _, _, _, infos = env.step({a: actions[i] for i, a in enumerate(agents)})
+        info = infos[agents[0]]
+        steps += 1
+        if frames is not None and steps % frame_every == 0:
+            frames.append(env.render())
+    end = env.unwrapped.snapshot()
+    errors = getattr(policy, "transport_errors", None)
+    tracked = errors is not None and len(errors) > 0
+    errors = np.asarray(errors) if tracked else None
+    sc = env.unwrapped.scenario
+    return {
+        "seed": seed,
+        "scenario": sc.name,
+        "kind": sc.kind,
+        "success": bool(info.get("is_success", False)),
+        "episode_time_s": end.time,
+        "steps": steps,
+        "final_goal_distance_m": float(np.hypot(*(end.goal - end.object_pose[:2]))),
+        "tracking_rmse_m": float(np.sqrt(np.mean(errors**2))) if tracked else None,
+        "max_tracking_error_m": float(errors.max()) if tracked else None,
+        "collisions": end.collisions - start.collisions,
+        "mean_control_ms": 1e3 * control_s / max(steps, 1),
+        "replans": getattr(policy, "replans", None),
+        "phase": getattr(policy, "phase", None),
+    }
+
+
+def summarise(per_episode: list[dict]) -> dict:
+    """Aggregate figures over episodes (tracking figures over the episodes that have them)."""
+    rmse = [e["tracking_rmse_m"] for e in per_episode if e["tracking_rmse_m"] is not None]
+    peak = [e["max_tracking_error_m"] for e in per_episode if e["max_tracking_error_m"] is not None]
+    return {
+        "episodes": len(per_episode),
+        "success_rate": float(np.mean([e["success"] for e in per_episode])),
+        "mean_episode_time_s": float(np.mean([e["episode_time_s"] for e in per_episode])),
+        "mean_tracking_rmse_m": float(np.mean(rmse)) if rmse else None,
+        "max_tracking_error_m": float(np.max(peak)) if peak else None,
+        "collisions": int(sum(e["collisions"] for e in per_episode)),
+        "mean_control_ms": float(np.mean([e["mean_control_ms"] for e in per_episode])),
+    }
+
+
+def evaluate(policy_name: str, scenario: str, episodes: int, seed: int, action_mode: str = "torque",
+             render: pathlib.Path | None = None, model: pathlib.Path | None = None, progress: bool = True) -> dict:
+    """Run ``episodes`` episodes and return the results dict (see the module docstring)."""
+    if policy_name not in POLICIES:
+        raise UsageError(f"unknown policy {policy_name!r}; choose one of {', '.join(POLICIES)}")
+    if scenario not in BUILTIN_SCENARIOS and not pathlib.Path(scenario).is_file():
+        raise UsageError(f"scenario {scenario!r} is neither a built-in ({', '.join(BUILTIN_SCENARIOS)}) nor a file")
+    try:
+        env = transport_v0.parallel_env(scenario=scenario, action_mode=action_mode,
+                                        render_mode="rgb_array" if render else None)
+    except ValueError as exc:
+        raise UsageError(f"invalid scenario {scenario!r}: {exc}") from None
+    policy = make_policy(policy_name, env, seed, model)
+    per_episode = []
+    bar = _progress(episodes, progress)
+    for i in range(episodes):
+        frames = [] if (render and i == 0) else None
+        per_episode.append(run_episode(env, policy, seed + i, frames))
+        if frames is not None:
+            import imageio.v3 as iio
+
+            render.parent.mkdir(parents=True, exist_ok=True)
+            iio.imwrite(render, np.stack(frames), duration=100, loop=0)
+        bar.update(1)
+    bar.close()
+    env.close()
+    results = {"policy": policy_name, "scenario": scenario, "action_mode": action_mode, "seed": seed}
+    results.update(summarise(per_episode))
+    results["per_episode"] = per_episode
+    return results
+
+
+class _NoBar:
+    def update(self, n):
+        pass
+
+    def close(self):
+        pass
+
+
+def _progress(total: int, enabled: bool):
+    if not enabled or total < 3:
+        return _NoBar()
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        return _NoBar()
+    return tqdm(total=total, desc="episodes", unit="ep", file=sys.stderr)
+
+
+def format_table(results: dict) -> str:
+    """A readable per-episode table and the summary line."""
+    head = f"{'ep':>3} {'seed':>5} {'kind':<8} {'ok':<3} {'time_s':>7} {'rmse_mm':>8} {'max_mm':>7} {'coll':>4} {'ctl_ms':>6}"
+    lines = [head, "-" * len(head)]
+    mm = lambda x: "-" if x is None else f"{1e3 * x:.1f}"
+    for i, e in enumerate(results["per_episode"]):
+        lines.append(f"{i:>3} {e['seed']:>5} {e['kind']:<8} {'yes' if e['success'] else 'no':<3} {e['episode_time_s']:>7.1f} "
+                     f"{mm(e['tracking_rmse_m']):>8} {mm(e['max_tracking_error_m']):>7} {e['collisions']:>4} {e['mean_control_ms']:>6.2f}")
+    lines.append("-" * len(head))
+    lines.append(f"{results['policy']} on {results['scenario']} ({results['action_mode']}): success "
+                 f"{results['success_rate']:.2f} over {results['episodes']} episodes, mean time {results['mean_episode_time_s']:.1f} s, "
+                 f"tracking RMSE {mm(results['mean_tracking_rmse_m'])} mm, collisions {results['collisions']}, "
+                 f"control {results['mean_control_ms']:.2f} ms/step")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    parser = _Parser(description="Evaluate a policy on a scenario and write results JSON.")
+    parser.add_argument("--policy", required=True, help=f"one of {', '.join(POLICIES)}")
+    parser.add_argument("--scenario", default="paper_concave", help="built-in name or a scenario YAML path")
+    parser.add_argument("--episodes", type=int, default=20)
+    parser.add_argument("--seed", type=int, default=0, help="episode i is reset with seed + i")
+    parser.add_argument("--out", type=pathlib.Path, required=True, help="results JSON path")
+    parser.add_argument("--render", type=pathlib.Path, default=None, help="write a GIF of the first episode")
+    parser.add_argument("--action-mode", default="torque", choices=("torque", "velocity"))
+    parser.add_argument("--model", type=pathlib.Path, default=None, help="a learned policy's saved model")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar and no table")
+    try:
+        args = parser.parse_args(argv)
+        if args.episodes < 1:
+            raise UsageError("--episodes must be >= 1")
+        if args.model is not None and not args.model.is_file():
+            raise UsageError(f"--model {str(args.model)!r} is not a file")
+        results = evaluate(args.policy, args.scenario, args.episodes, args.seed, args.action_mode, args.render,
+                           args.model, progress=not args.quiet)
+    except UsageError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    results["command"] = "python -m experiments.evaluate " + " ".join(sys.argv[1:] if argv is None else argv)
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(json.dumps(results, indent=2, allow_nan=False))
+    if not args.quiet:
+        print(format_table(results))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
