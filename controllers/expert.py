@@ -17,7 +17,7 @@ sliding-mode controller (Eqs. 37-44) turns them into wheel torques. Planning run
 changes; a control step costs well under 1 ms (``experiments/bench_expert.py``).
 
 Re-planning (back to ``"calculate"``, ``ExpertPolicy.replans`` counts them) when transport goes
-wrong: a follower has lost contact with the object for ``contact_timeout``; a robot is farther
+wrong: both followers have lost contact with the object for ``contact_timeout``; a robot is farther
 than ``stuck_distance`` from its reference (stuck or shoved); the object's centroid drifts more
 than ``drift_distance`` from its reference or turns ``drift_angle`` off it; or the reference
 ended and the object is not at the goal. When planning fails from where the robots stand (for
@@ -68,13 +68,19 @@ class ExpertParams:
     arrival_tolerance: float = 0.03
     """Largest position error [m] at which a robot counts as on its proper point."""
     contact_timeout: float = 4.0
-    """A follower without object contact this long during transport triggers a re-plan [s]."""
+    """Both followers without object contact this long during transport trigger a re-plan [s]
+    (one follower alone may lose contact while the other pushes the object along its
+    reference: the drift checks catch it when that stops working)."""
     stuck_distance: float = 0.15
     """A robot this far from its reference triggers a re-plan [m]."""
     drift_distance: float = 0.12
     """The object's centroid this far from its reference triggers a re-plan [m]."""
     drift_angle: float = 0.35
     """The object's rotation this far from its reference triggers a re-plan [rad]."""
+    seek_rate: float = 0.01
+    """Speed at which a follower without object contact moves ahead of its reference [m/s]."""
+    seek_max: float = 0.06
+    """Largest such lead [m]."""
     overtime: float = 5.0
     """After the transport reference ends, wait this long for success before re-planning [s]."""
     backoff_time: float = 2.0
@@ -97,7 +103,7 @@ class ExpertParams:
         if not (isinstance(self.max_candidates, int) and self.max_candidates >= 1):
             raise ValueError(f"ExpertParams.max_candidates must be an integer >= 1, got {self.max_candidates!r}")
         for name in ("resolution", "settle_time", "arrival_tolerance", "contact_timeout", "stuck_distance",
-                     "drift_distance", "drift_angle", "overtime", "backoff_time", "backoff_speed", "straight_push_angle"):
+                     "drift_distance", "drift_angle", "seek_rate", "seek_max", "overtime", "backoff_time", "backoff_speed", "straight_push_angle"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise ValueError(f"ExpertParams.{name} must be finite and > 0, got {value!r}")
@@ -158,6 +164,7 @@ class ExpertPolicy:
         self.log: list[dict] = []
         self._phase_start = 0.0
         self._no_contact = np.zeros(3)
+        self._advance = np.zeros(3)
         self._followers: list[int] = []
         if self._ismc is not None:
             self._ismc.reset()
@@ -199,6 +206,7 @@ class ExpertPolicy:
         self.phase = phase
         self._phase_start = snap.time
         self._no_contact[:] = 0.0
+        self._advance[:] = 0.0
 
     def _reference(self, snap: Snapshot) -> np.ndarray | None:
         p = self.params
@@ -225,6 +233,13 @@ class ExpertPolicy:
             self._calculate(snap)  # the re-orienting stage is done: plan again from here
             return self._reference(snap)
         rows = ref.sample(tau)
+        # Contact seeking: a follower that has lost the object (it turned away from it) creeps
+        # ahead of its reference until it touches again, restoring the push on that side.
+        for i in self._followers:
+            if not snap.robot_object_contact[i] and rows[i, 3] > 0:
+                self._advance[i] = min(self._advance[i] + p.seek_rate * snap.control_dt, p.seek_max)
+        rows[:, 0] += self._advance * np.cos(rows[:, 2])
+        rows[:, 1] += self._advance * np.sin(rows[:, 2])
         error = np.hypot(*(snap.robot_poses[:, :2] - rows[:, :2]).T)
         self.transport_errors.append(error)
         if self._transport_failed(snap, ref, tau, error):
@@ -241,7 +256,7 @@ class ExpertPolicy:
             self._no_contact[i] = 0.0 if touching[i] else self._no_contact[i] + snap.control_dt
         obj = ref.object_pose(tau)
         reasons = {
-            "contact lost": bool(np.any(self._no_contact >= p.contact_timeout)),
+            "contact lost": bool(np.all(self._no_contact[self._followers] >= p.contact_timeout)),
             "robot off reference": bool(np.any(error > p.stuck_distance)),
             "object drift": bool(np.hypot(*(snap.object_pose[:2] - obj[:2])) > p.drift_distance),
             "object turned": abs(wrap_angle(snap.object_pose[2] - self._object_phi0 - obj[2])) > p.drift_angle,

@@ -12,11 +12,16 @@ about 20 s at the paper's limits (docs/controllers.md has the figures):
   0, 0.05, 0.2, 0.5, 1 of 0.01 m/s and 0.05 rad/s) inside boundary layers of 5 mm and 0.02 rad
   against chattering, and k_0 = 100 s/m^2 in alpha = arctan(k_0 v_w y_E), so that the lateral
   error decays with a time constant 1/(k_0 v_w^2) = 4 s at v_w = 0.05 m/s instead of 400 s;
-* torque: eta = 3 1/s and a switching gain c_hat in [0.1, 1] m/s^2 | rad/s^2 (gamma = 2,
-  leakage 0.02 1/s) inside boundary layers of 0.1 m/s and 0.1 rad/s, so the linear gain
+* torque: eta = 3 1/s and a switching gain c_hat in [0.1, 3] m/s^2 | rad/s^2 (gamma = 2,
+  leakage 0.02 1/s) inside boundary layers of 0.3 m/s and 0.3 rad/s, so the linear gain
   c_hat / Phi <= 10 1/s: the held-torque loop's poles (about 0 and 0.7 at the largest gain on
   the nominal robot) stay inside the unit circle from -30% to +30% mass and inertia, and c_hat
-  up to 1 m/s^2 covers a disturbance of up to 7.5 N on the paper's 7.52 kg robot.
+  up to 3 m/s^2 covers a disturbance of up to 22.6 N on the paper's 7.52 kg robot, more than
+  the 21 N both wheels can push with. (A first tuning stopped at 1 m/s^2, 7.5 N: in the
+  pymunk env a follower pushing an object at an angle to its edge needs more, fell behind its
+  reference, and the expert solved 38 of the first 60 random scenarios in torque mode against
+  56 of 60 with this bound, measured with ``python -m experiments.evaluate --policy expert
+  --scenario random --episodes 60``.)
 """
 
 from __future__ import annotations
@@ -72,10 +77,10 @@ TUNED = ControllerPreset(
         eta=3.0,
         gamma=2.0,
         c_hat_initial=0.1,
-        c_hat_max=1.0,
+        c_hat_max=3.0,
         leakage=0.02,
-        boundary_layer_v=0.1,
-        boundary_layer_omega=0.1,
+        boundary_layer_v=0.3,
+        boundary_layer_omega=0.3,
         vdot_filter_time=0.2,
     ),
 )
