@@ -91,6 +91,9 @@ class ExpertParams:
     """Turns tried, in order, for a re-orienting stage when no formation can go for the goal [rad]."""
     stage_leg: float = 1.0
     """Length of each straight leg of a re-orienting stage (lead-in, exit) [m]."""
+    walk_cost: float = 0.3
+    """Weight of the robots' distance to a formation's proper points against its misalignment
+    when choosing among formations [rad/m]."""
     max_candidates: int = 12
     """Formations tried, best first, until one has transport and approach plans."""
     straight_push_angle: float = math.radians(25.0)
@@ -103,7 +106,7 @@ class ExpertParams:
         if not (isinstance(self.max_candidates, int) and self.max_candidates >= 1):
             raise ValueError(f"ExpertParams.max_candidates must be an integer >= 1, got {self.max_candidates!r}")
         for name in ("resolution", "settle_time", "arrival_tolerance", "contact_timeout", "stuck_distance",
-                     "drift_distance", "drift_angle", "seek_rate", "seek_max", "overtime", "backoff_time", "backoff_speed", "straight_push_angle"):
+                     "drift_distance", "drift_angle", "seek_rate", "seek_max", "walk_cost", "overtime", "backoff_time", "backoff_speed", "straight_push_angle"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise ValueError(f"ExpertParams.{name} must be finite and > 0, got {value!r}")
@@ -140,7 +143,10 @@ class ExpertPolicy:
 
     Attributes read by evaluation and plots: ``phase``, ``plans`` (every ``Plan`` made this
     episode), ``replans``, ``transport_errors`` (per transport step, the (3,) robot position
-    errors to the reference [m]), ``log`` (per step: time, phase, poses, reference rows).
+    errors to the reference [m]), ``log`` (per step, a dict: ``time`` [s], ``phase``, ``poses``
+    (3, 3), ``velocities`` (3, 2) measured (v, omega), ``object_pose`` (3,), ``reference`` (3, 6)
+    rows (x, y, theta, v, omega, vdot) or None while backing off, ``command`` (3, 2) the
+    kinematic controller's (v_d, omega_d)).
     """
 
     def __init__(self, env, params: ExpertParams = ExpertParams()):
@@ -193,7 +199,8 @@ class ExpertPolicy:
         else:
             v, w = kinematic_smc(snap.robot_poses, rows[:, :3], rows[:, 3], rows[:, 4], rows[:, 5], self.preset.kinematic)
         self.log.append({"time": snap.time, "phase": self.phase, "poses": snap.robot_poses.copy(),
-                         "reference": None if rows is None else rows.copy()})
+                         "velocities": snap.robot_velocities.copy(), "object_pose": snap.object_pose.copy(),
+                         "reference": None if rows is None else rows.copy(), "command": np.column_stack([v, w])})
         if snap.action_mode == "velocity":
             action = np.column_stack([v / rp.v_max, w / rp.omega_max])
         else:
@@ -315,6 +322,19 @@ class ExpertPolicy:
                 continue
         raise first
 
+    def _formation_cost(self, formation, direction: np.ndarray, positions: np.ndarray) -> float:
+        """Angle between u and the wanted direction [rad] plus ``walk_cost`` times the robots'
+        straight-line distance to the proper points [m] (leader pinned, followers either way):
+        a formation next to where the robots stand wins over a slightly better aligned one
+        across the object."""
+        u = formation.direction
+        angle = math.acos(max(-1.0, min(1.0, float(u @ direction) / float(np.hypot(*direction)))))
+        pts = formation.points
+        leader = float(np.hypot(*(positions[0] - pts[0])))
+        followers = min(float(np.hypot(*(positions[1] - pts[a])) + np.hypot(*(positions[2] - pts[b])))
+                        for a, b in ((1, 2), (2, 1)))
+        return angle + self.params.walk_cost * (leader + followers)
+
     def _make_plan(self, snap: Snapshot) -> Plan:
         p = self.params
         rp = snap.robot_params
@@ -349,6 +369,7 @@ class ExpertPolicy:
                 last = err
         if not ranked:
             raise last
+        ranked.sort(key=lambda f: self._formation_cost(f, direction, snap.robot_poses[:, :2]))
         errors = []
         for formation in ranked[:p.max_candidates]:
             try:

@@ -15,6 +15,15 @@ Writes DIR/tracking.json (per preset, run and robot: peak_position_error_m,
 steady_position_error_m = RMS over the last half of the run, final_position_error_m,
 peak_heading_error_rad and the peak velocity errors) and DIR/<preset>_<run>.png (x, y, theta and v, omega errors against
 time, like Figs. 7-12). A benchmark-style script: not collected by pytest.
+
+    python -m experiments.reproduce_paper --env --out DIR [--action-mode torque|velocity] [--short]
+
+The env mode runs the scripted expert (``controllers.expert.ExpertPolicy``) on the pymunk env's
+``paper_convex`` and ``paper_concave`` scenarios (seed 0) and writes, per run,
+DIR/env_<run>_trajectories.png (like Figs. 6 and 13) and DIR/env_<run>_tracking.png (like
+Figs. 7-12: robot-frame errors x_E, y_E, theta_E of Eq. 26 and velocity errors V_d - V of
+Eq. 37 during the transport phase(s)), and DIR/env_tracking.json (see ``run_env_mode``).
+``--short`` stops each episode ``ENV_SHORT_TRANSPORT_STEPS`` control steps after transport starts.
 """
 
 from __future__ import annotations
@@ -28,10 +37,11 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from controllers.dynamic import AdaptiveISMC
-from controllers.kinematic import kinematic_smc, wrap_angle
+from controllers.kinematic import kinematic_smc, tracking_error, wrap_angle
 from controllers.presets import PRESETS, ControllerPreset
 from envs.transport.params import PAPER_ROBOT, RobotParams
 from envs.unicycle import Disturbance, UnicyclePlant
+from experiments import plots
 
 Reference = Callable[[float], tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]
 """t [s] -> (pose (N, 3) [m, m, rad], v (N,) [m/s], omega (N,) [rad/s], dv/dt (N,) [m/s^2])."""
@@ -248,11 +258,242 @@ def run_plant_mode(out_dir: pathlib.Path, duration: float) -> dict:
     return report
 
 
+# ---------------------------------------------------------------------------- env mode
+
+ENV_RUNS = ("paper_convex", "paper_concave")
+"""Built-in env scenarios run by ``--env`` (Figs. 6 and 13)."""
+ENV_SEED = 0
+"""Reset seed of every env run."""
+ENV_SHORT_TRANSPORT_STEPS = 100
+"""With ``--short``, control steps run after the first transport start (then the episode is cut)."""
+PAPER_SCALE = (5e-3, 0.2, 5e-3)
+"""The paper's reported tracking-error scale per robot (leader, follower 1, follower 2), Figs. 7-9 [m, rad]."""
+PAPER_SCALE_TEXT = "leader and follower 2 within about +-5e-3 (m, rad); follower 1 within about +-0.2"
+
+
+@dataclasses.dataclass(frozen=True)
+class ExpertEpisode:
+    """One episode of the scripted expert in the env, as arrays over its K control steps."""
+
+    scenario: str
+    """Scenario name."""
+    action_mode: str
+    """``"torque"`` or ``"velocity"``."""
+    seed: int
+    """Reset seed."""
+    time: np.ndarray
+    """(K,) time of each control step since reset [s]."""
+    phases: tuple[str, ...]
+    """(K,) the expert's phase at each step."""
+    poses: np.ndarray
+    """(K, 3, 3) robot poses (x [m], y [m], theta [rad])."""
+    velocities: np.ndarray
+    """(K, 3, 2) measured (v [m/s], omega [rad/s])."""
+    commands: np.ndarray
+    """(K, 3, 2) the kinematic SMC's (v_d [m/s], omega_d [rad/s])."""
+    references: np.ndarray
+    """(K, 3, 6) reference rows (x, y, theta, v, omega, vdot); NaN while backing off."""
+    object_poses: np.ndarray
+    """(K, 3) object (x [m], y [m], phi [rad] since the start)."""
+    proper_points: np.ndarray | None
+    """(3, 2) the first plan's proper points in robot order [m], or None without a plan."""
+    replans: int
+    """The expert's re-plan count."""
+    success: bool
+    """Whether the env reported success."""
+    episode_time: float
+    """Simulated time at the episode's end [s]."""
+    start: object
+    """``Snapshot`` at reset (obstacles, arena, goal, robot parameters, initial object corners)."""
+    end: object
+    """``Snapshot`` at the end."""
+
+    @property
+    def transport_mask(self) -> np.ndarray:
+        """(K,) bool: steps tracked in the transport phase."""
+        return np.array([p == "transport" for p in self.phases])
+
+    @property
+    def transport_starts(self) -> list[int]:
+        """Step indices where a transport phase begins."""
+        mask = self.transport_mask
+        return [k for k in range(len(mask)) if mask[k] and (k == 0 or not mask[k - 1])]
+
+
+def run_expert_episode(scenario: str, action_mode: str = "torque", seed: int = ENV_SEED,
+                       transport_steps: int | None = None) -> ExpertEpisode:
+    """Run ``ExpertPolicy`` on the env's ``scenario`` from ``reset(seed)`` until the episode ends
+    (success or the env's max_cycles), or ``transport_steps`` control steps after the first
+    transport start when given."""
+    from controllers.expert import ExpertPolicy
+    from envs import transport_v0
+
+    if transport_steps is not None and transport_steps < 1:
+        raise ValueError(f"transport_steps must be >= 1 or None, got {transport_steps!r}")
+    env = transport_v0.parallel_env(scenario=scenario, action_mode=action_mode)
+    env.reset(seed=seed)
+    start = env.unwrapped.snapshot()
+    policy = ExpertPolicy(env)
+    success, first_transport = False, None
+    while env.agents:
+        actions, _ = policy.predict(None)
+        _, _, _, _, infos = env.step({a: actions[i] for i, a in enumerate(env.possible_agents)})
+        success = bool(infos[env.possible_agents[0]].get("is_success", False))
+        if first_transport is None and policy.log[-1]["phase"] == "transport":
+            first_transport = len(policy.log)
+        if transport_steps is not None and first_transport is not None \
+                and len(policy.log) - first_transport >= transport_steps:
+            break
+    end = env.unwrapped.snapshot()
+    env.close()
+    log = policy.log
+    nan_rows = np.full((3, 6), np.nan)
+    return ExpertEpisode(
+        scenario=scenario, action_mode=action_mode, seed=seed,
+        time=np.array([e["time"] for e in log]),
+        phases=tuple(e["phase"] for e in log),
+        poses=np.array([e["poses"] for e in log]),
+        velocities=np.array([e["velocities"] for e in log]),
+        commands=np.array([e["command"] for e in log]),
+        references=np.array([nan_rows if e["reference"] is None else e["reference"] for e in log]),
+        object_poses=np.array([e["object_pose"] for e in log]),
+        proper_points=np.array(policy.plans[0].proper_points) if policy.plans else None,
+        replans=int(policy.replans), success=success, episode_time=float(end.time), start=start, end=end,
+    )
+
+
+def transport_errors(episode: ExpertEpisode) -> tuple[np.ndarray, np.ndarray]:
+    """Robot-frame tracking errors (K, 3, 3) = (x_E [m], y_E [m], theta_E [rad]) of Eq. 26 and
+    velocity errors (K, 3, 2) = V_d - V (Eq. 37) [m/s, rad/s]; NaN outside the transport phase."""
+    mask = episode.transport_mask
+    pose_error = np.full(episode.poses.shape, np.nan)
+    velocity_error = np.full(episode.commands.shape, np.nan)
+    if mask.any():
+        poses, refs = episode.poses[mask], episode.references[mask, :, :3]
+        pose_error[mask] = tracking_error(poses.reshape(-1, 3), refs.reshape(-1, 3)).reshape(poses.shape)
+        velocity_error[mask] = episode.commands[mask] - episode.velocities[mask]
+    return pose_error, velocity_error
+
+
+def expert_episode_metrics(episode: ExpertEpisode) -> dict:
+    """Per run: success, times, replans; per robot the transport-phase RMS and peak position
+    error hypot(x_E, y_E) [m], peak |theta_E| [rad] and peak velocity errors (null without transport)."""
+    pose_error, velocity_error = transport_errors(episode)
+    mask = episode.transport_mask
+    starts = episode.transport_starts
+    robots = {}
+    for i in range(pose_error.shape[1]):
+        metrics: dict = {"role": plots.role_name(i), "paper_scale": PAPER_SCALE[i] if i < len(PAPER_SCALE) else None}
+        if mask.any():
+            dist = np.hypot(pose_error[mask, i, 0], pose_error[mask, i, 1])
+            metrics.update({
+                "rms_position_error_m": float(np.sqrt(np.mean(dist**2))),
+                "peak_position_error_m": float(dist.max()),
+                "peak_heading_error_rad": float(np.abs(pose_error[mask, i, 2]).max()),
+                "peak_v_error_m_s": float(np.abs(velocity_error[mask, i, 0]).max()),
+                "peak_omega_error_rad_s": float(np.abs(velocity_error[mask, i, 1]).max()),
+            })
+        else:
+            metrics.update(dict.fromkeys(ENV_ROBOT_KEYS[2:]))
+        robots[f"robot_{i}"] = metrics
+    return {
+        "success": episode.success,
+        "episode_time_s": episode.episode_time,
+        "transport_start_s": round(float(episode.time[starts[0]]), 6) if starts else None,
+        "transport_phases": len(starts),
+        "transport_steps": int(mask.sum()),
+        "replans": episode.replans,
+        "robots": robots,
+    }
+
+
+ENV_ROBOT_KEYS = ("role", "paper_scale", "rms_position_error_m", "peak_position_error_m", "peak_heading_error_rad",
+                  "peak_v_error_m_s", "peak_omega_error_rad_s")
+"""Keys of each robot's entry in env_tracking.json."""
+ENV_RUN_KEYS = ("success", "episode_time_s", "transport_start_s", "transport_phases", "transport_steps", "replans", "robots")
+"""Keys of each run's entry in env_tracking.json."""
+
+
+def plot_expert_episode(episode: ExpertEpisode, out_dir: pathlib.Path, name: str) -> None:
+    """DIR/env_<name>_trajectories.png and DIR/env_<name>_tracking.png."""
+    start = episode.start
+    starts = episode.transport_starts
+    outcome = f"success at {episode.episode_time:.1f} s" if episode.success else f"no success by {episode.episode_time:.1f} s"
+    head = f"{episode.scenario}, {episode.action_mode} mode, seed {episode.seed}: {outcome}, {episode.replans} re-plan(s)"
+    plots.plot_trajectories(
+        out_dir / f"env_{name}_trajectories.png", title=head, poses=episode.poses, phases=episode.phases,
+        object_poses=episode.object_poses, initial_vertices=np.asarray(start.object_vertices),
+        initial_centroid=np.asarray(start.object_pose[:2]), transport_index=starts[0] if starts else None,
+        proper_points=episode.proper_points, obstacles=start.obstacles, arena=start.arena, goal=np.asarray(start.goal),
+        goal_tolerance=start.goal_tolerance, radius=start.robot_params.radius)
+    pose_error, velocity_error = transport_errors(episode)
+    t0 = episode.time[starts[0]] if starts else 0.0
+    keep = episode.time >= t0 if starts else np.zeros(len(episode.time), dtype=bool)
+    plots.plot_tracking(
+        out_dir / f"env_{name}_tracking.png", title=f"{head}\ntransport phase(s) only; dotted lines: a new transport phase",
+        time=episode.time[keep] - t0, pose_error=pose_error[keep], velocity_error=velocity_error[keep],
+        transport_starts=[episode.time[k] - t0 for k in starts], paper_scale=PAPER_SCALE)
+
+
+def run_env_mode(out_dir: pathlib.Path, action_mode: str = "torque", short: bool = False) -> dict:
+    """The expert on ``ENV_RUNS`` in the pymunk env: writes the PNGs and DIR/env_tracking.json
+    ({"mode": "env", "settings": {...}, "results": {run: ENV_RUN_KEYS, with "robots":
+    {robot_i: ENV_ROBOT_KEYS}}}) and returns that dict."""
+    if action_mode not in ("torque", "velocity"):
+        raise ValueError(f"action_mode must be 'torque' or 'velocity', got {action_mode!r}")
+    out_dir.mkdir(parents=True, exist_ok=True)
+    results = {}
+    for scenario in ENV_RUNS:
+        episode = run_expert_episode(scenario, action_mode, ENV_SEED, ENV_SHORT_TRANSPORT_STEPS if short else None)
+        name = scenario.removeprefix("paper_")
+        plot_expert_episode(episode, out_dir, name)
+        results[name] = expert_episode_metrics(episode)
+    report = {
+        "mode": "env",
+        "settings": {
+            "action_mode": action_mode,
+            "seed": ENV_SEED,
+            "scenarios": list(ENV_RUNS),
+            "short": short,
+            "short_transport_steps": ENV_SHORT_TRANSPORT_STEPS if short else None,
+            "position_error": "hypot(x_E, y_E) of Eq. 26 to the expert's reference, over the transport-phase steps",
+            "paper_reported_scale": PAPER_SCALE_TEXT,
+            "robot_roles": {f"robot_{i}": plots.role_name(i) for i in range(3)},
+        },
+        "results": results,
+    }
+    (out_dir / "env_tracking.json").write_text(json.dumps(report, indent=2))
+    return report
+
+
+def print_env_report(report: dict) -> None:
+    """One line per run and robot."""
+    for run, r in report["results"].items():
+        print(f"{run:8s} {report['settings']['action_mode']:8s} success {r['success']}  time {r['episode_time_s']:.1f} s  "
+              f"transport from {r['transport_start_s']} s  replans {r['replans']}")
+        for robot, m in r["robots"].items():
+            if m["rms_position_error_m"] is None:
+                print(f"    {robot} ({m['role']}): no transport phase")
+                continue
+            print(f"    {robot} ({m['role']:10s}): rms {m['rms_position_error_m']:.2e} m  peak {m['peak_position_error_m']:.2e} m  "
+                  f"heading {m['peak_heading_error_rad']:.2e} rad  (paper: about +-{m['paper_scale']:g})")
+
+
 def main(argv: Sequence[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=pathlib.Path, required=True, help="output directory")
-    parser.add_argument("--short", action="store_true", help=f"runs of {SHORT_DURATION} s instead of {DURATION} s")
+    parser.add_argument("--short", action="store_true",
+                        help=f"plant: runs of {SHORT_DURATION} s instead of {DURATION} s; env: stop "
+                             f"{ENV_SHORT_TRANSPORT_STEPS} steps after transport starts")
+    parser.add_argument("--env", action="store_true", help="run the scripted expert in the pymunk env instead of the plant")
+    parser.add_argument("--action-mode", choices=("torque", "velocity"), default=None,
+                        help="env action mode (with --env only; default torque)")
     args = parser.parse_args(argv)
+    if args.env:
+        print_env_report(run_env_mode(args.out, args.action_mode or "torque", args.short))
+        return
+    if args.action_mode is not None:
+        parser.error("--action-mode needs --env (the plant mode always runs both controllers)")
     report = run_plant_mode(args.out, SHORT_DURATION if args.short else DURATION)
     for preset, runs in report["results"].items():
         for run, robots in runs.items():

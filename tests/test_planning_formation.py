@@ -130,7 +130,7 @@ def test_bad_input():
 
 PAPER = {
     # name: (paper's points in robot order [leader, robot 1, robot 2], kind, distances we state [m])
-    "paper_convex": ([[1.8, 1.7], [1.2, 0.2], [1.0, 1.1]], "different_edges", [0.220, 0.323, 0.202]),
+    "paper_convex": ([[1.8, 1.7], [1.2, 0.2], [1.0, 1.1]], "same_edge", [0.247, 0.295, 0.295]),
     "paper_concave": ([[1.9, 1.8], [2.5, 1.0], [1.4, 1.0]], "notch", [0.0, 0.0, 0.0]),
 }
 

@@ -181,3 +181,27 @@ def test_bad_input_is_a_value_error():
         plan_transport(goals, V, (1.95, math.nan), [], (4.5, 6.5))
     with pytest.raises(ValueError, match="cruise_fraction"):
         type(DEFAULT_TRANSPORT)(cruise_fraction=1.5)
+
+
+def test_lead_in_leg_starts_along_the_formation_direction():
+    # The concave block's formation pushes along +y; a goal 60 deg off it (to the upper right):
+    # with lead_in the path starts along u, turns, and still satisfies every transport invariant.
+    _, V, _, _, _, _ = load("paper_concave")
+    f = proper_points(V, R, (0, 1))
+    c0 = np.asarray(shapely.Polygon(V).centroid.coords[0])
+    goal = c0 + 2.5 * np.array([math.cos(math.radians(30)), math.sin(math.radians(30))])
+    arena = (6.5, 6.5)
+    ref = plan_transport(f.points, V, goal, [], arena, R, V_MAX, W_MAX, lead_in=f.direction)
+    first = ref.path[1] - ref.path[0]
+    assert len(ref.path) == 3 and np.allclose(first / np.hypot(*first), f.direction, atol=1e-9)
+    rows = check_transport(ref, V, f.points, [], arena, goal)
+    # all robots start facing u, and the object turns by the 60 deg between u and the exit leg
+    assert np.allclose(np.angle(np.exp(1j * (rows[0, :, 2] - math.pi / 2))), 0.0, atol=1e-6)
+    exit_leg = ref.path[2] - ref.path[1]
+    turn = math.atan2(exit_leg[1], exit_leg[0]) - math.pi / 2
+    assert ref.object_pose(ref.duration)[2] == pytest.approx(turn, abs=1e-3) and turn < -0.9
+    # without lead_in the same goal is straight: the followers would push 60 deg off their edge
+    assert len(plan_transport(f.points, V, goal, [], arena, R, V_MAX, W_MAX).path) == 2
+    # a leg into a wall is refused
+    with pytest.raises(NoPathError, match="lead-in"):
+        plan_transport(f.points, V, goal, [], (6.5, 2.4), R, V_MAX, W_MAX, lead_in=f.direction)
