@@ -150,7 +150,7 @@ class ExpertPolicy:
     """
 
     def __init__(self, env, params: ExpertParams = ExpertParams()):
-        self._source = env.unwrapped
+        self._source = getattr(env, "unwrapped", env)
         if not callable(getattr(self._source, "snapshot", None)):
             raise TypeError("ExpertPolicy needs an env whose unwrapped form has snapshot()")
         self.params = params

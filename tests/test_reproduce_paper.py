@@ -69,3 +69,104 @@ def test_formation_reference_is_a_rigid_translation():
     assert mid == pytest.approx(reference(2.0)[1][0], rel=1e-8)
     offset = offset_poses(pose0, START_OFFSETS)
     assert np.hypot(*(offset[1, :2] - pose0[1, :2])) == pytest.approx(np.hypot(*START_OFFSETS[1][:2]))
+
+
+# ---------------------------------------------------------------- env mode (--env)
+
+from matplotlib import image as mpimg  # noqa: E402
+
+from experiments import plots  # noqa: E402
+from experiments.reproduce_paper import (  # noqa: E402
+    ENV_ROBOT_KEYS, ENV_RUN_KEYS, ENV_SHORT_TRANSPORT_STEPS, ExpertEpisode, expert_episode_metrics,
+    run_expert_episode, transport_errors,
+)
+
+
+@pytest.fixture(scope="module")
+def short_env_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("reproduce_env")
+    reproduce_paper.main(["--env", "--out", str(out), "--short"])
+    return out, json.loads((out / "env_tracking.json").read_text())
+
+
+def test_env_mode_writes_both_runs_figures_and_json(short_env_run):
+    out, report = short_env_run
+    assert report["mode"] == "env"
+    assert report["settings"]["action_mode"] == "torque" and report["settings"]["seed"] == 0
+    assert "5e-3" in report["settings"]["paper_reported_scale"]
+    assert set(report["results"]) == {"convex", "concave"}
+    for run, result in report["results"].items():
+        assert set(result) == set(ENV_RUN_KEYS)
+        assert set(result["robots"]) == {"robot_0", "robot_1", "robot_2"}
+        for kind in ("trajectories", "tracking"):
+            path = out / f"env_{run}_{kind}.png"
+            assert path.stat().st_size > 10_000
+            pixels = mpimg.imread(path)
+            assert pixels.ndim == 3 and np.ptp(pixels[..., :3]) > 0.5  # not one colour
+
+
+def test_env_short_mode_stops_after_the_stated_transport_steps(short_env_run):
+    _, report = short_env_run
+    for result in report["results"].values():
+        assert 0.0 < result["transport_start_s"] < result["episode_time_s"]
+        # The cut comes ENV_SHORT_TRANSPORT_STEPS control steps (0.1 s each) after transport starts.
+        assert result["episode_time_s"] - result["transport_start_s"] == pytest.approx(0.1 * ENV_SHORT_TRANSPORT_STEPS)
+        assert 1 <= result["transport_steps"] <= ENV_SHORT_TRANSPORT_STEPS
+        for metrics in result["robots"].values():
+            assert set(metrics) == set(ENV_ROBOT_KEYS)
+            assert 0.0 < metrics["rms_position_error_m"] <= metrics["peak_position_error_m"] < 0.15
+            assert np.isfinite(metrics["peak_heading_error_rad"])
+
+
+def _synthetic_episode(phases, poses, references) -> ExpertEpisode:
+    k = len(phases)
+    return ExpertEpisode(
+        scenario="synthetic", action_mode="velocity", seed=0, time=0.1 * np.arange(k), phases=tuple(phases),
+        poses=np.asarray(poses, dtype=float), velocities=np.zeros((k, 3, 2)), commands=np.full((k, 3, 2), 0.02),
+        references=np.asarray(references, dtype=float), object_poses=np.zeros((k, 3)), proper_points=None,
+        replans=0, success=False, episode_time=0.1 * k, start=None, end=None)
+
+
+def test_transport_errors_are_in_the_robot_frame_and_transport_only():
+    # Robot 0 faces +y; its reference is 0.03 m further along +y and 0.04 m to its right (+x world):
+    # x_E = 0.03 ahead, y_E = -0.04 (right is negative left). Robots 1, 2 sit on their references.
+    pose = np.array([[1.0, 1.0, np.pi / 2], [0.0, 0.0, 0.0], [2.0, 0.0, 0.3]])
+    ref = np.zeros((3, 6))
+    ref[:, :3] = pose
+    ref[0, :3] = [1.04, 1.03, np.pi / 2 + 0.1]
+    phases = ["approach", "transport", "transport", "backoff"]
+    refs = np.stack([ref, ref, ref, np.full((3, 6), np.nan)])
+    episode = _synthetic_episode(phases, np.stack([pose] * 4), refs)
+    pose_error, velocity_error = transport_errors(episode)
+    np.testing.assert_allclose(pose_error[1, 0], [0.03, -0.04, 0.1], atol=1e-12)
+    np.testing.assert_allclose(pose_error[1:3, 1:], 0.0, atol=1e-12)
+    np.testing.assert_allclose(velocity_error[1:3], 0.02)
+    assert np.isnan(pose_error[[0, 3]]).all() and np.isnan(velocity_error[[0, 3]]).all()
+    metrics = expert_episode_metrics(episode)
+    assert metrics["transport_start_s"] == pytest.approx(0.1) and metrics["transport_steps"] == 2
+    robot = metrics["robots"]["robot_0"]
+    assert robot["rms_position_error_m"] == pytest.approx(0.05) and robot["peak_position_error_m"] == pytest.approx(0.05)
+    assert robot["peak_heading_error_rad"] == pytest.approx(0.1)
+
+
+def test_object_outline_matches_the_env_at_the_end():
+    episode = run_expert_episode("paper_concave", "velocity", 0, transport_steps=5)
+    start, end = episode.start, episode.end
+    assert np.hypot(*(end.object_pose[:2] - start.object_pose[:2])) > 1e-3  # it moved
+    outline = plots.object_outline(start.object_vertices, start.object_pose[:2], episode.object_poses[-1])
+    # the last log entry is one step before the end snapshot: compare with the pose the log holds
+    np.testing.assert_allclose(plots.object_outline(start.object_vertices, start.object_pose[:2], end.object_pose),
+                               end.object_vertices, atol=1e-9)
+    assert outline.shape == np.asarray(start.object_vertices).shape
+
+
+def test_phase_runs_split_at_every_change():
+    assert plots.phase_runs(["a", "a", "b", "a"]) == [("a", 0, 2), ("b", 2, 3), ("a", 3, 4)]
+    assert plots.phase_runs([]) == []
+
+
+def test_env_mode_rejects_bad_action_modes(tmp_path):
+    with pytest.raises(ValueError, match="action_mode"):
+        reproduce_paper.run_env_mode(tmp_path, "force")
+    with pytest.raises(SystemExit):
+        reproduce_paper.main(["--out", str(tmp_path), "--action-mode", "velocity"])

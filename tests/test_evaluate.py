@@ -1,0 +1,96 @@
+"""The evaluation command: its JSON schema, determinism, and one-line errors."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+import yaml
+
+from experiments import evaluate
+
+TOP = {"episodes", "success_rate", "mean_episode_time_s", "mean_tracking_rmse_m", "max_tracking_error_m",
+       "collisions", "mean_control_ms", "per_episode", "policy", "scenario", "action_mode", "seed", "command"}
+EPISODE = {"seed", "scenario", "kind", "success", "episode_time_s", "steps", "final_goal_distance_m",
+           "tracking_rmse_m", "max_tracking_error_m", "collisions", "mean_control_ms", "replans", "phase"}
+
+
+def run(tmp_path, *args, name="out.json"):
+    out = tmp_path / name
+    code = evaluate.main([*args, "--out", str(out), "--quiet"])
+    return code, (json.loads(out.read_text()) if out.exists() else None)
+
+
+def without_timing(results: dict) -> dict:
+    strip = lambda d: {k: v for k, v in d.items() if k not in ("mean_control_ms", "command")}
+    return {**strip(results), "per_episode": [strip(e) for e in results["per_episode"]]}
+
+
+def test_expert_results_follow_the_schema(tmp_path):
+    code, res = run(tmp_path, "--policy", "expert", "--scenario", "paper_concave", "--episodes", "1")
+    assert code == 0
+    assert set(res) == TOP and res["episodes"] == 1 and len(res["per_episode"]) == 1
+    ep = res["per_episode"][0]
+    assert set(ep) == EPISODE
+    assert ep["success"] is True and res["success_rate"] == 1.0
+    assert 0 < res["mean_tracking_rmse_m"] < 0.015 and res["max_tracking_error_m"] >= res["mean_tracking_rmse_m"]
+    assert res["mean_episode_time_s"] == pytest.approx(ep["steps"] * 0.1)
+    assert isinstance(res["collisions"], int) and res["mean_control_ms"] > 0
+    assert ep["scenario"] == "paper_concave" and ep["phase"] == "transport"
+
+
+def test_random_policy_has_no_tracking_and_seeds_follow_the_episode(tmp_path):
+    code, res = run(tmp_path, "--policy", "random", "--scenario", "random", "--episodes", "3", "--seed", "40",
+                    "--action-mode", "velocity")
+    assert code == 0 and res["action_mode"] == "velocity"
+    assert [e["seed"] for e in res["per_episode"]] == [40, 41, 42]
+    assert res["mean_tracking_rmse_m"] is None and res["max_tracking_error_m"] is None
+    assert all(e["tracking_rmse_m"] is None and e["replans"] is None for e in res["per_episode"])
+    assert res["success_rate"] == 0.0  # random actions do not transport anything in 400 s
+    assert len({e["kind"] + str(e["final_goal_distance_m"]) for e in res["per_episode"]}) == 3
+
+
+def test_same_seed_gives_the_same_numbers(tmp_path):
+    args = ("--policy", "expert", "--scenario", "random", "--episodes", "2", "--seed", "7")
+    _, first = run(tmp_path, *args, name="a.json")
+    _, second = run(tmp_path, *args, name="b.json")
+    assert without_timing(first) == without_timing(second)
+    _, other = run(tmp_path, "--policy", "expert", "--scenario", "random", "--episodes", "2", "--seed", "8", name="c.json")
+    assert without_timing(other) != without_timing(first)
+
+
+def test_scenario_file_and_render(tmp_path):
+    scenario = tmp_path / "mine.yaml"
+    scenario.write_text(yaml.safe_dump({
+        "arena": [4.0, 4.0], "object": {"vertices": [[1.6, 1.6], [2.4, 1.6], [2.4, 2.2], [1.6, 2.2]]},
+        "robots": [[0.4, 0.4, 0.0], [0.4, 1.2, 0.0], [0.4, 2.8, 0.0]], "goal": [2.0, 3.0]}))
+    gif = tmp_path / "run.gif"
+    code, res = run(tmp_path, "--policy", "expert", "--scenario", str(scenario), "--episodes", "1",
+                    "--render", str(gif))
+    assert code == 0 and res["per_episode"][0]["success"] and gif.stat().st_size > 10_000
+
+
+@pytest.mark.parametrize("args,message", [
+    (["--policy", "ppo"], "unknown policy 'ppo'"),
+    (["--policy", "expert", "--scenario", "no/such.yaml"], "neither a built-in"),
+    (["--policy", "expert", "--episodes", "0"], "--episodes must be >= 1"),
+    (["--policy", "expert", "--episodes", "two"], "invalid int value"),
+    (["--policy", "expert", "--model", "missing.zip"], "is not a file"),
+    (["--scenario", "paper_convex"], "required: --policy"),
+])
+def test_bad_arguments_give_one_line_and_exit_2(tmp_path, capsys, args, message):
+    code = evaluate.main([*args, "--out", str(tmp_path / "x.json"), "--quiet"])
+    err = capsys.readouterr().err
+    assert code == 2 and message in err and err.count("\n") == 1 and "Traceback" not in err
+    assert not (tmp_path / "x.json").exists()
+
+
+def test_invalid_scenario_file_names_the_problem(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("arena: [4.0, 4.0]\nwind: 3\n")
+    proc = subprocess.run([sys.executable, "-m", "experiments.evaluate", "--policy", "expert", "--scenario", str(bad),
+                           "--out", str(tmp_path / "x.json")], capture_output=True, text=True)
+    assert proc.returncode == 2 and "unknown key 'wind'" in proc.stderr and "Traceback" not in proc.stderr
+    assert proc.stderr.count("\n") == 1

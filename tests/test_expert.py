@@ -1,0 +1,109 @@
+"""The scripted expert solves the paper's runs and random scenarios, through the snapshot only."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from controllers.expert import ExpertParams, ExpertPolicy
+from envs import transport_v0
+
+
+def run_expert(scenario: str, mode: str, seed: int = 0, env=None):
+    env = env or transport_v0.parallel_env(scenario=scenario, action_mode=mode)
+    env.reset(seed=seed)
+    policy = ExpertPolicy(env)
+    info = {}
+    while env.agents:
+        actions, _ = policy.predict(None)
+        _, _, _, _, infos = env.step({a: actions[i] for i, a in enumerate(env.possible_agents)})
+        info = infos["robot_0"]
+    return env, policy, info
+
+
+@pytest.mark.parametrize("mode", ["torque", "velocity"])
+@pytest.mark.parametrize("scenario", ["paper_convex", "paper_concave"])
+def test_expert_solves_the_paper_runs(scenario, mode):
+    env, policy, info = run_expert(scenario, mode)
+    assert info["is_success"]
+    snap = env.snapshot()
+    assert snap.step < env.max_cycles and snap.collisions == 0
+    assert policy.replans == 0 and [p.kind for p in policy.plans] == [
+        "same_edge" if scenario == "paper_convex" else "notch"]
+    errors = np.array(policy.transport_errors)
+    # Transport-phase tracking at the paper's scale (its Figs. 7-9: about 5 mm for the leader):
+    # measured 5.5-6.2 mm RMS (concave) and 5.9 / 10.6 mm (convex, velocity / torque).
+    assert np.sqrt(np.mean(errors**2)) < 0.015
+    assert np.sqrt(np.mean(errors[:, 0] ** 2)) < 0.01  # the leader
+    # The approach really happened: the robots started away from their proper points.
+    assert np.hypot(*(np.array(env.scenario.robots)[:, :2] - policy.plans[0].proper_points).T).min() > 0.5
+
+
+def test_expert_solves_a_sample_of_random_scenarios():
+    solved = [run_expert("random", "torque", seed)[2].get("is_success", False) for seed in range(10)]
+    assert sum(solved) >= 9, solved
+
+
+class SnapshotOnly:
+    """An env stand-in that offers nothing but ``snapshot()``: any other attribute is an error."""
+
+    def __init__(self, env):
+        object.__setattr__(self, "_env", env)
+
+    def snapshot(self):
+        return self._env.snapshot()
+
+    @property
+    def unwrapped(self):
+        return self
+
+    def __getattr__(self, name):
+        raise AttributeError(f"the expert read env.{name}, which is not the snapshot interface")
+
+
+def test_expert_reads_nothing_but_the_snapshot():
+    env = transport_v0.parallel_env(scenario="paper_concave", action_mode="torque")
+    twin = transport_v0.parallel_env(scenario="paper_concave", action_mode="torque")
+    for e in (env, twin):
+        e.reset(seed=0)
+    fenced, plain = ExpertPolicy(SnapshotOnly(env)), ExpertPolicy(twin)
+    for _ in range(600):  # approach and the start of transport
+        a, _ = fenced.predict(None)
+        b, _ = plain.predict(None)
+        assert np.array_equal(a, b)
+        env.step({n: a[i] for i, n in enumerate(env.possible_agents)})
+        twin.step({n: b[i] for i, n in enumerate(twin.possible_agents)})
+    assert fenced.phase == "transport"
+
+
+def test_expert_imports_no_simulator():
+    code = "import sys, controllers.expert; assert 'pymunk' not in sys.modules and 'pygame' not in sys.modules"
+    subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_predict_has_sb3_shape_and_resets_on_episode_start():
+    env = transport_v0.parallel_env(scenario="paper_convex", action_mode="velocity")
+    obs, _ = env.reset(seed=0)
+    policy = ExpertPolicy(env)
+    batch = np.stack([obs[a] for a in env.possible_agents])
+    actions, state = policy.predict(batch, state="kept", episode_start=np.array([True, True, True]))
+    assert actions.shape == (3, 2) and actions.dtype == np.float32 and np.all(np.abs(actions) <= 1)
+    assert state == "kept" and policy.phase == "approach" and len(policy.plans) == 1
+    for _ in range(5):
+        env.step({a: actions[i] for i, a in enumerate(env.possible_agents)})
+        actions, _ = policy.predict(batch)
+    env.reset(seed=0)
+    policy.predict(batch, episode_start=True)
+    assert len(policy.plans) == 1 and len(policy.log) == 1
+
+
+def test_expert_params_are_validated():
+    with pytest.raises(ValueError, match="preset"):
+        ExpertParams(preset="fast")
+    with pytest.raises(ValueError, match="drift_distance"):
+        ExpertParams(drift_distance=0.0)
+    with pytest.raises(TypeError, match="snapshot"):
+        ExpertPolicy(object())
