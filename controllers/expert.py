@@ -134,6 +134,24 @@ class Plan:
     """Whether the transport reference ends at the goal (else it is a re-orienting stage)."""
 
 
+def _close_in(formation, vertices: np.ndarray, R: float, reach: float = 0.3):
+    """A formation built on the object's convex hull, with each follower moved along u until its
+    disc touches the object itself (a follower bridging a concavity would otherwise start up
+    to the concavity's depth short of it, and the object would lag its reference by as much).
+    None if a follower would have to move more than ``reach`` [m]."""
+    body = shapely.Polygon(vertices).buffer(R, quad_segs=32)
+    u = np.asarray(formation.direction, dtype=float)
+    moved = []
+    for q in formation.followers:
+        ray = shapely.LineString([q, q + reach * u])
+        hit = shapely.intersection(ray, body)
+        if hit.is_empty:
+            return None
+        t = min(float(np.hypot(*(np.asarray(c) - q))) for c in shapely.get_coordinates(hit))
+        moved.append(q + max(t - 1e-4, 0.0) * u)
+    return dataclasses.replace(formation, followers=np.array(moved))
+
+
 class ExpertPolicy:
     """The paper's method as a policy with SB3's ``predict`` signature.
 
@@ -362,11 +380,15 @@ class ExpertPolicy:
         hull = np.asarray(shapely.Polygon(vertices).convex_hull.exterior.coords[:-1])
         for outline in (vertices, hull) if len(hull) < len(vertices) else (vertices,):
             try:
-                ranked += ranked_formations(outline, R, direction, obstacles=obstacles, arena=snap.arena, k=f.k,
-                                            delta=f.delta, min_push=f.min_push, obstacle_margin=f.obstacle_margin,
-                                            k_min=f.k_min)
+                found = ranked_formations(outline, R, direction, obstacles=obstacles, arena=snap.arena, k=f.k,
+                                          delta=f.delta, min_push=f.min_push, obstacle_margin=f.obstacle_margin,
+                                          k_min=f.k_min)
             except NoFormationError as err:
                 last = err
+                continue
+            if outline is hull:
+                found = [g for g in (_close_in(h, vertices, R) for h in found) if g is not None]
+            ranked += found
         if not ranked:
             raise last
         ranked.sort(key=lambda f: self._formation_cost(f, direction, snap.robot_poses[:, :2]))

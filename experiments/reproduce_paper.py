@@ -33,6 +33,7 @@ import dataclasses
 import json
 import pathlib
 from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -42,6 +43,9 @@ from controllers.presets import PRESETS, ControllerPreset
 from envs.transport.params import PAPER_ROBOT, RobotParams
 from envs.unicycle import Disturbance, UnicyclePlant
 from experiments import plots
+
+if TYPE_CHECKING:
+    from envs.transport.snapshot import Snapshot
 
 Reference = Callable[[float], tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]
 """t [s] -> (pose (N, 3) [m, m, rad], v (N,) [m/s], omega (N,) [rad/s], dv/dt (N,) [m/s^2])."""
@@ -303,9 +307,9 @@ class ExpertEpisode:
     """Whether the env reported success."""
     episode_time: float
     """Simulated time at the episode's end [s]."""
-    start: object
+    start: Snapshot | None
     """``Snapshot`` at reset (obstacles, arena, goal, robot parameters, initial object corners)."""
-    end: object
+    end: Snapshot | None
     """``Snapshot`` at the end."""
 
     @property
@@ -340,7 +344,7 @@ def run_expert_episode(scenario: str, action_mode: str = "torque", seed: int = E
         _, _, _, _, infos = env.step({a: actions[i] for i, a in enumerate(env.possible_agents)})
         success = bool(infos[env.possible_agents[0]].get("is_success", False))
         if first_transport is None and policy.log[-1]["phase"] == "transport":
-            first_transport = len(policy.log)
+            first_transport = len(policy.log) - 1  # index of the first transport step
         if transport_steps is not None and first_transport is not None \
                 and len(policy.log) - first_transport >= transport_steps:
             break

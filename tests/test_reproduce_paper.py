@@ -1,12 +1,17 @@
-"""Smoke test of ``python -m experiments.reproduce_paper --short`` with numbers checked."""
+"""Smoke tests of ``python -m experiments.reproduce_paper [--env] --short`` with numbers checked."""
 
 import json
 
 import numpy as np
 import pytest
+from matplotlib import image as mpimg
 
-from experiments import reproduce_paper
-from experiments.reproduce_paper import CONVEX, START_OFFSETS, formation_line_reference, offset_poses
+from controllers.expert import ExpertParams
+from experiments import plots, reproduce_paper
+from experiments.reproduce_paper import (
+    CONVEX, ENV_ROBOT_KEYS, ENV_RUN_KEYS, ENV_SHORT_TRANSPORT_STEPS, START_OFFSETS, ExpertEpisode,
+    expert_episode_metrics, formation_line_reference, offset_poses, run_expert_episode, transport_errors,
+)
 
 KEYS = {"peak_position_error_m", "steady_position_error_m", "peak_heading_error_rad"}
 
@@ -73,13 +78,8 @@ def test_formation_reference_is_a_rigid_translation():
 
 # ---------------------------------------------------------------- env mode (--env)
 
-from matplotlib import image as mpimg  # noqa: E402
 
-from experiments import plots  # noqa: E402
-from experiments.reproduce_paper import (  # noqa: E402
-    ENV_ROBOT_KEYS, ENV_RUN_KEYS, ENV_SHORT_TRANSPORT_STEPS, ExpertEpisode, expert_episode_metrics,
-    run_expert_episode, transport_errors,
-)
+STUCK_DISTANCE = ExpertParams().stuck_distance
 
 
 @pytest.fixture(scope="module")
@@ -114,7 +114,8 @@ def test_env_short_mode_stops_after_the_stated_transport_steps(short_env_run):
         assert 1 <= result["transport_steps"] <= ENV_SHORT_TRANSPORT_STEPS
         for metrics in result["robots"].values():
             assert set(metrics) == set(ENV_ROBOT_KEYS)
-            assert 0.0 < metrics["rms_position_error_m"] <= metrics["peak_position_error_m"] < 0.15
+            # a transport step farther than stuck_distance from its reference would have re-planned
+            assert 0.0 < metrics["rms_position_error_m"] <= metrics["peak_position_error_m"] <= STUCK_DISTANCE
             assert np.isfinite(metrics["peak_heading_error_rad"])
 
 
@@ -153,11 +154,16 @@ def test_object_outline_matches_the_env_at_the_end():
     episode = run_expert_episode("paper_concave", "velocity", 0, transport_steps=5)
     start, end = episode.start, episode.end
     assert np.hypot(*(end.object_pose[:2] - start.object_pose[:2])) > 1e-3  # it moved
-    outline = plots.object_outline(start.object_vertices, start.object_pose[:2], episode.object_poses[-1])
-    # the last log entry is one step before the end snapshot: compare with the pose the log holds
+    # The figures draw the object from its initial corners and the logged (x, y, phi): that has to
+    # be the env's own outline.
     np.testing.assert_allclose(plots.object_outline(start.object_vertices, start.object_pose[:2], end.object_pose),
                                end.object_vertices, atol=1e-9)
-    assert outline.shape == np.asarray(start.object_vertices).shape
+
+
+def test_object_outline_rotates_counter_clockwise_about_the_centroid():
+    square = np.array([[1.0, 0.0], [2.0, 0.0], [2.0, 1.0], [1.0, 1.0]])
+    moved = plots.object_outline(square, (1.5, 0.5), (3.0, 4.0, np.pi / 2))
+    np.testing.assert_allclose(moved, [[3.5, 3.5], [3.5, 4.5], [2.5, 4.5], [2.5, 3.5]], atol=1e-12)
 
 
 def test_phase_runs_split_at_every_change():
