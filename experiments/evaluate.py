@@ -14,8 +14,10 @@ The JSON written to ``--out`` (all times in seconds, lengths in metres):
   transport phase (null for policies with no reference), ``max_tracking_error_m`` (null too);
 * ``collisions``: new robot/object contacts with obstacles and walls, summed over episodes;
 * ``mean_control_ms``: wall-clock time per ``predict`` call (the only non-deterministic figure);
-* ``per_episode``: the same fields per episode plus ``seed``, ``scenario``, ``kind``, ``steps``,
-  ``final_goal_distance_m``, ``replans`` (expert), and ``phase`` (expert, at the end);
+* ``per_episode``: the same fields per episode plus ``seed``, ``scenario``, ``kind`` (object
+  family), ``obstacles`` (count), ``bends`` (of the random generator's corridor: 1 = a turning
+  case), ``steps``, ``final_goal_distance_m``, ``replans`` (expert), and ``phase`` (expert, at
+  the end);
 * ``policy``, ``scenario``, ``action_mode``, ``seed``, ``command``.
 
 Bad arguments (unknown policy, missing file, invalid scenario) print one line and exit 2.
@@ -90,6 +92,8 @@ def run_episode(env, policy, seed: int, frames: list | None = None, frame_every:
         "seed": seed,
         "scenario": sc.name,
         "kind": sc.kind,
+        "obstacles": len(sc.obstacles),
+        "bends": max(len(sc.corridor) - 2, 0),
         "success": bool(info.get("is_success", False)),
         "episode_time_s": end.time,
         "steps": steps,

@@ -13,7 +13,7 @@ from experiments import evaluate
 
 TOP = {"episodes", "success_rate", "mean_episode_time_s", "mean_tracking_rmse_m", "max_tracking_error_m",
        "collisions", "mean_control_ms", "per_episode", "policy", "scenario", "action_mode", "seed", "command"}
-EPISODE = {"seed", "scenario", "kind", "success", "episode_time_s", "steps", "final_goal_distance_m",
+EPISODE = {"seed", "scenario", "kind", "obstacles", "bends", "success", "episode_time_s", "steps", "final_goal_distance_m",
            "tracking_rmse_m", "max_tracking_error_m", "collisions", "mean_control_ms", "replans", "phase"}
 
 
