@@ -84,9 +84,10 @@ class ExpertParams:
     overtime: float = 5.0
     """After the transport reference ends, wait this long for success before re-planning [s]."""
     backoff_time: float = 2.0
-    """Reverse for this long when planning fails, then try again [s]."""
+    """When planning fails, every robot drives straight away from the object (forward or in
+    reverse, whichever its heading allows) for this long, then planning is tried again [s]."""
     backoff_speed: float = 0.5
-    """Reverse speed as a fraction of v_max [-]."""
+    """Back-off speed as a fraction of v_max [-]."""
     stage_turns: tuple[float, ...] = (math.radians(90.0), math.radians(60.0), math.radians(35.0))
     """Turns tried, in order, for a re-orienting stage when no formation can go for the goal [rad]."""
     stage_leg: float = 1.0
@@ -94,6 +95,8 @@ class ExpertParams:
     walk_cost: float = 0.3
     """Weight of the robots' distance to a formation's proper points against its misalignment
     when choosing among formations [rad/m]."""
+    retry_cost: float = 0.6
+    """Cost added to a formation per earlier transport failure of it this episode [rad]."""
     max_candidates: int = 12
     """Formations tried, best first, until one has transport and approach plans."""
     straight_push_angle: float = math.radians(25.0)
@@ -106,7 +109,7 @@ class ExpertParams:
         if not (isinstance(self.max_candidates, int) and self.max_candidates >= 1):
             raise ValueError(f"ExpertParams.max_candidates must be an integer >= 1, got {self.max_candidates!r}")
         for name in ("resolution", "settle_time", "arrival_tolerance", "contact_timeout", "stuck_distance",
-                     "drift_distance", "drift_angle", "seek_rate", "seek_max", "walk_cost", "overtime", "backoff_time", "backoff_speed", "straight_push_angle"):
+                     "drift_distance", "drift_angle", "seek_rate", "seek_max", "walk_cost", "retry_cost", "overtime", "backoff_time", "backoff_speed", "straight_push_angle"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise ValueError(f"ExpertParams.{name} must be finite and > 0, got {value!r}")
@@ -132,6 +135,8 @@ class Plan:
     """``controllers.planning.TransportReference``."""
     final: bool = True
     """Whether the transport reference ends at the goal (else it is a re-orienting stage)."""
+    key: tuple = ()
+    """The formation's identity relative to the object (see ``ExpertPolicy._formation_key``)."""
 
 
 def _close_in(formation, vertices: np.ndarray, R: float, reach: float = 0.3):
@@ -190,6 +195,9 @@ class ExpertPolicy:
         self._no_contact = np.zeros(3)
         self._advance = np.zeros(3)
         self._followers: list[int] = []
+        self._failures: dict[tuple, int] = {}
+        """Transport failures per formation (keyed by its followers' points in the object's
+        frame), so that a formation that keeps failing gives way to another."""
         if self._ismc is not None:
             self._ismc.reset()
 
@@ -211,8 +219,10 @@ class ExpertPolicy:
         if self.phase == "calculate":
             self._calculate(snap)
         rows = self._reference(snap)
-        if rows is None:  # backing off
-            v = np.full(3, -self.params.backoff_speed * rp.v_max)
+        if rows is None:  # backing off: each robot drives straight away from the object
+            away = snap.robot_poses[:, :2] - snap.object_pose[:2]
+            facing = np.cos(snap.robot_poses[:, 2]) * away[:, 0] + np.sin(snap.robot_poses[:, 2]) * away[:, 1]
+            v = np.where(facing >= 0, 1.0, -1.0) * self.params.backoff_speed * rp.v_max
             w = np.zeros(3)
         else:
             v, w = kinematic_smc(snap.robot_poses, rows[:, :3], rows[:, 3], rows[:, 4], rows[:, 5], self.preset.kinematic)
@@ -269,6 +279,7 @@ class ExpertPolicy:
         self.transport_errors.append(error)
         if self._transport_failed(snap, ref, tau, error):
             self.replans += 1
+            self._failures[plan.key] = self._failures.get(plan.key, 0) + 1
             self.transport_errors.pop()
             self._calculate(snap)
             return self._reference(snap)
@@ -340,18 +351,30 @@ class ExpertPolicy:
                 continue
         raise first
 
-    def _formation_cost(self, formation, direction: np.ndarray, positions: np.ndarray) -> float:
-        """Angle between u and the wanted direction [rad] plus ``walk_cost`` times the robots'
-        straight-line distance to the proper points [m] (leader pinned, followers either way):
-        a formation next to where the robots stand wins over a slightly better aligned one
-        across the object."""
+    @staticmethod
+    def _formation_key(formation, snap: Snapshot) -> tuple:
+        """The formation's kind and its followers' points in the object's body frame, rounded to
+        2 cm: the same formation relative to the object, wherever the object now is."""
+        x, y, phi = snap.object_pose
+        c, s = math.cos(phi), math.sin(phi)
+        rel = formation.followers - np.array([x, y])
+        body = np.column_stack([c * rel[:, 0] + s * rel[:, 1], -s * rel[:, 0] + c * rel[:, 1]])
+        return (formation.kind, *sorted(tuple(np.round(p / 0.02).astype(int)) for p in body))
+
+    def _formation_cost(self, formation, direction: np.ndarray, snap: Snapshot) -> float:
+        """Angle between u and the wanted direction [rad], plus ``walk_cost`` times the robots'
+        straight-line distance to the proper points [m] (leader pinned, followers either way),
+        plus ``retry_cost`` per earlier transport failure of the same formation: a formation
+        next to where the robots stand wins over a slightly better aligned one across the
+        object, and one that keeps failing gives way."""
         u = formation.direction
         angle = math.acos(max(-1.0, min(1.0, float(u @ direction) / float(np.hypot(*direction)))))
-        pts = formation.points
+        pts, positions = formation.points, snap.robot_poses[:, :2]
         leader = float(np.hypot(*(positions[0] - pts[0])))
         followers = min(float(np.hypot(*(positions[1] - pts[a])) + np.hypot(*(positions[2] - pts[b])))
                         for a, b in ((1, 2), (2, 1)))
-        return angle + self.params.walk_cost * (leader + followers)
+        failures = self._failures.get(self._formation_key(formation, snap), 0)
+        return angle + self.params.walk_cost * (leader + followers) + self.params.retry_cost * failures
 
     def _make_plan(self, snap: Snapshot) -> Plan:
         p = self.params
@@ -391,7 +414,7 @@ class ExpertPolicy:
             ranked += found
         if not ranked:
             raise last
-        ranked.sort(key=lambda f: self._formation_cost(f, direction, snap.robot_poses[:, :2]))
+        ranked.sort(key=lambda f: self._formation_cost(f, direction, snap))
         errors = []
         for formation in ranked[:p.max_candidates]:
             try:
@@ -407,5 +430,6 @@ class ExpertPolicy:
                 errors.append(str(err))
                 continue
             self._roles = list(perm)
-            return Plan(points, formation.kind, formation.direction, approach, transport, final)
+            return Plan(points, formation.kind, formation.direction, approach, transport, final,
+                        self._formation_key(formation, snap))
         raise PlanningError("; ".join(errors[:3]))

@@ -63,13 +63,7 @@ class Snapshot:
 
     def obstacle_dicts(self) -> list[dict]:
         """Obstacles in the scenario schema's dict format (the planner's input)."""
-        out = []
-        for obstacle in self.obstacles:
-            if hasattr(obstacle, "radius"):
-                out.append({"center": list(obstacle.center), "radius": obstacle.radius})
-            else:
-                out.append({"vertices": [list(p) for p in obstacle.vertices]})
-        return out
+        return [obstacle.to_dict() for obstacle in self.obstacles]
 
 
 def frozen_array(values, dtype=float) -> np.ndarray:
