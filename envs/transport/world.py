@@ -201,13 +201,6 @@ _PUBLIC = (lambda body: body.angle, lambda body: body.velocity, lambda body: bod
            _set_velocity, _set_angular_velocity, lambda space, dt: space.step(dt))
 
 
-def _arbiters(body: pymunk.Body) -> list:
-    """The body's current arbiters (contacts)."""
-    out: list = []
-    body.each_arbiter(out.append)
-    return out
-
-
 class World:
     """The physics of one episode. Rebuilt from its ``Scenario`` on every env reset.
 
@@ -320,42 +313,45 @@ class World:
         self._robot_index = {shape: i for i, shape in enumerate(self.robot_shapes)}
 
     def _install_contact_handlers(self) -> None:
+        """Contact bookkeeping by Chipmunk's begin/separate events, which fire only when a
+        contact starts or ends (querying every body's arbiters each step would cost more than
+        the rest of the contact handling)."""
         self.contact_pairs: set = set()
-        """(robot or object) x (obstacle or wall) shape pairs in contact at the end of the
-        current control step, as (id, id) pairs."""
+        """(robot or object) x (obstacle or wall) shape pairs in contact now, as (id, id)."""
         self.collision_count = 0
-        """New robot/object contacts with obstacles or walls since the world was built (counted
-        in every substep, by Chipmunk's begin event)."""
-        self.robot_object_contact = [False, False, False]
-        """Whether each robot touches the object at the end of the current control step."""
+        """New robot/object contacts with obstacles or walls since the world was built."""
+        self._object_touches = [0, 0, 0]
 
         def hazard_begin(arbiter, space, data):
+            a, b = arbiter.shapes
+            self.contact_pairs.add((id(a), id(b)))
             self.collision_count += 1
+
+        def hazard_separate(arbiter, space, data):
+            a, b = arbiter.shapes
+            self.contact_pairs.discard((id(a), id(b)))
+
+        def object_begin(arbiter, space, data):
+            for shape in arbiter.shapes:
+                index = self._robot_index.get(shape)
+                if index is not None:
+                    self._object_touches[index] += 1
+
+        def object_separate(arbiter, space, data):
+            for shape in arbiter.shapes:
+                index = self._robot_index.get(shape)
+                if index is not None:
+                    self._object_touches[index] -= 1
 
         for mover in (ROBOT, OBJECT):
             for hazard in (OBSTACLE, WALL):
-                self.space.on_collision(mover, hazard, begin=hazard_begin)
+                self.space.on_collision(mover, hazard, begin=hazard_begin, separate=hazard_separate)
+        self.space.on_collision(ROBOT, OBJECT, begin=object_begin, separate=object_separate)
 
-    def _read_contacts(self) -> None:
-        """Classify the contacts present after the last substep (once per control step: per
-        substep callbacks would cost more than the physics)."""
-        pairs = set()
-        touching = [False, False, False]
-        hazards = (OBSTACLE, WALL)
-        for i, body in enumerate(self.robot_bodies):
-            for arbiter in _arbiters(body):
-                a, b = arbiter.shapes
-                other = b if a.body is body else a
-                if other.collision_type in hazards:
-                    pairs.add((id(a), id(b)))
-                elif other.collision_type == OBJECT:
-                    touching[i] = True
-        for arbiter in _arbiters(self.object_body):
-            a, b = arbiter.shapes
-            if a.collision_type in hazards or b.collision_type in hazards:
-                pairs.add((id(a), id(b)))
-        self.contact_pairs = pairs
-        self.robot_object_contact = touching
+    @property
+    def robot_object_contact(self) -> list[bool]:
+        """Whether each robot touches the object now."""
+        return [n > 0 for n in self._object_touches]
 
     # ------------------------------------------------------------------ stepping
     def step(self, command: np.ndarray, velocity_mode: bool) -> None:
@@ -396,7 +392,6 @@ class World:
             _substeps(self.space._space, self._robot_ptrs, _FAST, items, servo, self.physics.substeps, dt, lateral_max)
         else:
             _substeps(self.space, self.robot_bodies, _PUBLIC, items, servo, self.physics.substeps, dt, lateral_max)
-        self._read_contacts()
         self.steps += 1
         self.time = self.steps * self.physics.control_dt
 
