@@ -374,7 +374,7 @@ class World:
         dt = self.physics.substep_dt
         r, b, m, inertia = rp.wheel_radius, rp.half_axle, rp.mass, rp.inertia
         lateral_max = rp.traction * GRAVITY * dt  # largest lateral velocity change per substep
-        cmd = [(float(c0), float(c1)) for c0, c1 in command]
+        cmd = np.asarray(command, dtype=float).tolist()
         if velocity_mode:
             # Firmware PI servo: u = kp e + ki int e with kp = 2/T, ki = 1/T^2 (critically damped
             # for dV/dt = u, both closed-loop poles at -1/T); tau = A^-1 u = r [[m/2, I/2b], [m/2, -I/2b]] u.
