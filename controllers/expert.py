@@ -95,6 +95,9 @@ class ExpertParams:
     walk_cost: float = 0.3
     """Weight of the robots' distance to a formation's proper points against its misalignment
     when choosing among formations [rad/m]."""
+    push_cost: float = 1.0
+    """Cost of a formation per unit of (1 - the smallest cosine between u and a follower's
+    contact normal) [rad]."""
     retry_cost: float = 0.6
     """Cost added to a formation per earlier transport failure of it this episode [rad]."""
     max_candidates: int = 12
@@ -109,7 +112,7 @@ class ExpertParams:
         if not (isinstance(self.max_candidates, int) and self.max_candidates >= 1):
             raise ValueError(f"ExpertParams.max_candidates must be an integer >= 1, got {self.max_candidates!r}")
         for name in ("resolution", "settle_time", "arrival_tolerance", "contact_timeout", "stuck_distance",
-                     "drift_distance", "drift_angle", "seek_rate", "seek_max", "walk_cost", "retry_cost", "overtime", "backoff_time", "backoff_speed", "straight_push_angle"):
+                     "drift_distance", "drift_angle", "seek_rate", "seek_max", "walk_cost", "push_cost", "retry_cost", "overtime", "backoff_time", "backoff_speed", "straight_push_angle"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise ValueError(f"ExpertParams.{name} must be finite and > 0, got {value!r}")
@@ -374,7 +377,16 @@ class ExpertPolicy:
         followers = min(float(np.hypot(*(positions[1] - pts[a])) + np.hypot(*(positions[2] - pts[b])))
                         for a, b in ((1, 2), (2, 1)))
         failures = self._failures.get(self._formation_key(formation, snap), 0)
-        return angle + self.params.walk_cost * (leader + followers) + self.params.retry_cost * failures
+        # How squarely the followers push: the smallest cosine between u and a follower's contact
+        # normal (1 on one edge; a follower far off u slides along its edge and the object
+        # squeezes out between the two).
+        body = shapely.Polygon(snap.object_vertices)
+        nearest = shapely.get_coordinates(shapely.shortest_line(shapely.points(formation.followers), body))[1::2]
+        normals = nearest - formation.followers
+        square = float(np.min(normals @ u / np.maximum(np.hypot(*normals.T), 1e-12)))
+        p = self.params
+        return (angle + p.walk_cost * (leader + followers) + p.retry_cost * failures
+                + p.push_cost * (1.0 - square))
 
     def _make_plan(self, snap: Snapshot) -> Plan:
         p = self.params
