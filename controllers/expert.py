@@ -22,7 +22,7 @@ than ``stuck_distance`` from its reference (stuck or shoved); the object's centr
 than ``drift_distance`` from its reference or turns ``drift_angle`` off it; or the reference
 ended and the object is not at the goal. When planning fails from where the robots stand (for
 example a robot pressed against the object inside the planner's inflated geometry), the robots
-back away for ``backoff_time`` and planning is tried again.
+next to the object back away from it for ``backoff_time`` and planning is tried again.
 
 The expert reads the world only through ``env.unwrapped.snapshot()`` (the env's documented
 privileged interface): never pymunk objects, never observation slices.
@@ -84,8 +84,9 @@ class ExpertParams:
     overtime: float = 5.0
     """After the transport reference ends, wait this long for success before re-planning [s]."""
     backoff_time: float = 2.0
-    """When planning fails, every robot drives straight away from the object (forward or in
-    reverse, whichever its heading allows) for this long, then planning is tried again [s]."""
+    """When planning fails, every robot within 2R of the object drives straight away from it
+    (forward or in reverse, whichever its heading allows; the others stand still) for this
+    long, then planning is tried again [s]."""
     backoff_speed: float = 0.5
     """Back-off speed as a fraction of v_max [-]."""
     stage_turns: tuple[float, ...] = (math.radians(90.0), math.radians(60.0), math.radians(35.0))
@@ -222,10 +223,12 @@ class ExpertPolicy:
         if self.phase == "calculate":
             self._calculate(snap)
         rows = self._reference(snap)
-        if rows is None:  # backing off: each robot drives straight away from the object
+        if rows is None:  # backing off: robots next to the object drive straight away from it
             away = snap.robot_poses[:, :2] - snap.object_pose[:2]
             facing = np.cos(snap.robot_poses[:, 2]) * away[:, 0] + np.sin(snap.robot_poses[:, 2]) * away[:, 1]
-            v = np.where(facing >= 0, 1.0, -1.0) * self.params.backoff_speed * rp.v_max
+            near = shapely.distance(shapely.Polygon(snap.object_vertices), shapely.points(snap.robot_poses[:, :2])) \
+                < 2 * rp.radius
+            v = np.where(near, np.where(facing >= 0, 1.0, -1.0) * self.params.backoff_speed * rp.v_max, 0.0)
             w = np.zeros(3)
         else:
             v, w = kinematic_smc(snap.robot_poses, rows[:, :3], rows[:, 3], rows[:, 4], rows[:, 5], self.preset.kinematic)
