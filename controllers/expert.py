@@ -2,14 +2,19 @@
 
 Phases (``ExpertPolicy.phase``), after Dai, Qian, Lee (2018) Section 3:
 
-1. ``"calculate"`` (Section 3.1): plan the object's route to the goal, take the direction of its
-   first leg, compute the proper points for it (Eqs. 4-25, ``proper_points``), assign the robots
-   by least total path length with the leader pinned (``assign_robots``), plan the rigid
-   formation's transport reference (Section 3.3, ``plan_transport``) and the robots' timed,
-   mutually collision-free Theta* approaches to the proper points (Section 3.2,
-   ``plan_approach``), ending facing the transport reference's initial headings.
+1. ``"calculate"`` (Section 3.1): plan the object's route to the goal and take the direction of
+   its first leg; list the feasible formations of the paper's construction (Eqs. 4-25,
+   ``ranked_formations``, on the object and, for a concave one, on its convex hull) and rank
+   them by a cost (``ExpertPolicy._formation_cost``); for the first that plans, assign the
+   robots by least total path length with the leader pinned (``assign_robots``), plan the rigid
+   formation's transport reference (Section 3.3, ``plan_transport`` with a lead-in leg along its
+   push direction, or a re-orienting stage) and the robots' timed, mutually collision-free
+   Theta* approaches to the proper points (Section 3.2, ``plan_approach``), ending facing the
+   transport reference's initial headings. docs/expert.md says why each addition is there.
 2. ``"approach"``: track the approach references.
 3. ``"transport"``: track the formation's transport reference until the env reports success.
+4. ``"backoff"``: when nothing could be planned, robots next to the object back away from it,
+   then ``"calculate"`` again.
 
 Each phase's per-robot reference rows (x, y, theta, v, omega, vdot) go through the kinematic
 sliding-mode controller (Eqs. 26-36) to (v, omega); in torque mode the adaptive integral
@@ -32,11 +37,13 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 import shapely
 
-from envs.transport.snapshot import Snapshot
+if TYPE_CHECKING:
+    from envs.transport.snapshot import Snapshot
 
 from .dynamic import AdaptiveISMC
 from .kinematic import kinematic_smc, wrap_angle
@@ -46,7 +53,6 @@ from .planning.formation import PAPER_FORMATION, FormationParams
 from .planning.transport import DEFAULT_TRANSPORT, TransportParams
 from .presets import ControllerPreset, get_preset
 
-PHASES = ("calculate", "approach", "transport", "backoff")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -67,6 +73,8 @@ class ExpertParams:
     """Extra time after the approach reference ends before transport starts [s]."""
     arrival_tolerance: float = 0.03
     """Largest position error [m] at which a robot counts as on its proper point."""
+    approach_timeout: float = 10.0
+    """Transport starts anyway this long after the approach reference ended [s]."""
     contact_timeout: float = 4.0
     """Both followers without object contact this long during transport trigger a re-plan [s]
     (one follower alone may lose contact while the other pushes the object along its
@@ -112,10 +120,12 @@ class ExpertParams:
         get_preset(self.preset)  # validates the name
         if not (isinstance(self.max_candidates, int) and self.max_candidates >= 1):
             raise ValueError(f"ExpertParams.max_candidates must be an integer >= 1, got {self.max_candidates!r}")
-        for name in ("resolution", "settle_time", "arrival_tolerance", "contact_timeout", "stuck_distance",
+        if not (self.stage_turns and all(isinstance(t, (int, float)) and 0 < t <= math.pi for t in self.stage_turns)):
+            raise ValueError(f"ExpertParams.stage_turns must be a non-empty tuple of angles in (0, pi] [rad], got {self.stage_turns!r}")
+        for name in ("resolution", "settle_time", "arrival_tolerance", "approach_timeout", "contact_timeout", "stuck_distance",
                      "drift_distance", "drift_angle", "seek_rate", "seek_max", "walk_cost", "push_cost", "retry_cost", "overtime", "backoff_time", "backoff_speed", "straight_push_angle"):
             value = getattr(self, name)
-            if not (math.isfinite(value) and value > 0):
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise ValueError(f"ExpertParams.{name} must be finite and > 0, got {value!r}")
 
 
@@ -199,6 +209,8 @@ class ExpertPolicy:
         self._no_contact = np.zeros(3)
         self._advance = np.zeros(3)
         self._followers: list[int] = []
+        self._roles: list[int] = [0, 1, 2]
+        self._object_phi0 = 0.0
         self._failures: dict[tuple, int] = {}
         """Transport failures per formation (keyed by its followers' points in the object's
         frame), so that a formation that keeps failing gives way to another."""
@@ -224,10 +236,12 @@ class ExpertPolicy:
             self._calculate(snap)
         rows = self._reference(snap)
         if rows is None:  # backing off: robots next to the object drive straight away from it
-            away = snap.robot_poses[:, :2] - snap.object_pose[:2]
+            centres = shapely.points(snap.robot_poses[:, :2])
+            body = shapely.Polygon(snap.object_vertices)
+            nearest = shapely.get_coordinates(shapely.shortest_line(centres, body))[1::2]
+            away = snap.robot_poses[:, :2] - nearest  # from the object's nearest point
             facing = np.cos(snap.robot_poses[:, 2]) * away[:, 0] + np.sin(snap.robot_poses[:, 2]) * away[:, 1]
-            near = shapely.distance(shapely.Polygon(snap.object_vertices), shapely.points(snap.robot_poses[:, :2])) \
-                < 2 * rp.radius
+            near = shapely.distance(body, centres) < 2 * rp.radius
             v = np.where(near, np.where(facing >= 0, 1.0, -1.0) * self.params.backoff_speed * rp.v_max, 0.0)
             w = np.zeros(3)
         else:
@@ -263,7 +277,7 @@ class ExpertPolicy:
             rows = plan.approach.sample(tau)
             error = np.hypot(*(snap.robot_poses[:, :2] - rows[:, :2]).T)
             if tau >= plan.approach.duration + p.settle_time and np.all(error <= p.arrival_tolerance) \
-                    or tau >= plan.approach.duration + 10 * p.settle_time:
+                    or tau >= plan.approach.duration + p.approach_timeout:
                 self._start("transport", snap)
                 self._object_phi0 = float(snap.object_pose[2])
                 return self._reference(snap)
@@ -353,7 +367,7 @@ class ExpertPolicy:
             stage_goal = centroid + leg * u + leg * exit_dir
             try:
                 return plan_transport(formation.points, vertices, stage_goal, *rest, lead_in=u), False
-            except (NoPathError, ValueError):
+            except NoPathError:
                 continue
         raise first
 
@@ -414,7 +428,7 @@ class ExpertPolicy:
         # Candidates of the paper's construction on the object, then (for a concave object) on its
         # convex hull: followers that bridge a concavity push on the corners beside it.
         f = p.formation
-        ranked = []
+        ranked, last = [], None
         hull = np.asarray(shapely.Polygon(vertices).convex_hull.exterior.coords[:-1])
         for outline in (vertices, hull) if len(hull) < len(vertices) else (vertices,):
             try:
@@ -428,7 +442,7 @@ class ExpertPolicy:
                 found = [g for g in (_close_in(h, vertices, R) for h in found) if g is not None]
             ranked += found
         if not ranked:
-            raise last
+            raise last if last is not None else PlanningError("no formation survived closing in on the object")
         ranked.sort(key=lambda f: self._formation_cost(f, direction, snap))
         errors = []
         for formation in ranked[:p.max_candidates]:

@@ -12,8 +12,8 @@ about 20 s at the paper's limits (docs/controllers.md has the figures):
   0, 0.05, 0.2, 0.5, 1 of 0.01 m/s and 0.05 rad/s) inside boundary layers of 5 mm and 0.02 rad
   against chattering, and k_0 = 100 s/m^2 in alpha = arctan(k_0 v_w y_E), so that the lateral
   error decays with a time constant 1/(k_0 v_w^2) = 4 s at v_w = 0.05 m/s instead of 400 s;
-* torque: eta = 3 1/s and a switching gain c_hat in [0.1, 3] m/s^2 | rad/s^2 (gamma = 2,
-  leakage 0.02 1/s) inside boundary layers of 0.3 m/s and 0.3 rad/s, so the linear gain
+* torque: eta = 3 1/s and a switching gain c_hat (from 0.1, kept in [0, 3] m/s^2 | rad/s^2;
+  gamma = 2, leakage 0.02 1/s) inside boundary layers of 0.3 m/s and 0.3 rad/s, so the linear gain
   c_hat / Phi <= 10 1/s: the held-torque loop's poles (about 0 and 0.7 at the largest gain on
   the nominal robot) stay inside the unit circle from -30% to +30% mass and inertia, and c_hat
   up to 3 m/s^2 covers a disturbance of up to 22.6 N on the paper's 7.52 kg robot, more than

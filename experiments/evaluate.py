@@ -10,17 +10,22 @@ episode_start, deterministic)`` (``controllers.policy``).
 The JSON written to ``--out`` (all times in seconds, lengths in metres):
 
 * ``episodes``, ``success_rate``, ``mean_episode_time_s``;
-* ``mean_tracking_rmse_m``: RMS position error of all robots to their reference during the
-  transport phase (null for policies with no reference), ``max_tracking_error_m`` (null too);
-* ``collisions``: new robot/object contacts with obstacles and walls, summed over episodes;
-* ``mean_control_ms``: wall-clock time per ``predict`` call (the only non-deterministic figure);
+* ``mean_tracking_rmse_m``: the mean over episodes of each episode's RMS position error of all
+  robots to their reference during the transport phase (null for policies with no
+  reference), ``max_tracking_error_m`` (the largest such error; null too);
+* ``collisions``: new robot/object contacts with obstacles and walls, summed over episodes
+  (counted per pair of pymunk shapes: see ``World.collision_count``);
+* ``mean_control_ms``: wall-clock time per ``predict`` call over all steps, planning included
+  (the only non-deterministic figure);
 * ``per_episode``: the same fields per episode plus ``seed``, ``scenario``, ``kind`` (object
   family), ``obstacles`` (count), ``bends`` (of the random generator's corridor: 1 = a turning
   case), ``steps``, ``final_goal_distance_m``, ``replans`` (expert), and ``phase`` (expert, at
   the end);
 * ``policy``, ``scenario``, ``action_mode``, ``seed``, ``command``.
 
-Bad arguments (unknown policy, missing file, invalid scenario) print one line and exit 2.
+Bad arguments (unknown policy, missing file, invalid scenario, negative seed, a ``--render``
+path that is not a .gif, ``--model`` for a policy that takes none) print one line and exit 2,
+before any episode runs. ``--render`` stores every 10th frame of the first episode at half size.
 """
 
 from __future__ import annotations
@@ -35,9 +40,11 @@ import time
 import numpy as np
 
 from envs import transport_v0
+from envs.transport.scenario import BUILTIN_NAMES as BUILTIN_SCENARIOS
 
 POLICIES = ("expert", "random")
-BUILTIN_SCENARIOS = ("paper_convex", "paper_concave", "random")
+LEARNED_POLICIES: tuple[str, ...] = ()
+"""Policies that load a ``--model`` (none yet: the learned baselines come with a later issue)."""
 
 
 class UsageError(Exception):
@@ -58,20 +65,25 @@ def make_policy(name: str, env, seed: int, model: pathlib.Path | None):
     if name == "random":
         from controllers.policy import RandomPolicy
 
-        return RandomPolicy(np.random.default_rng(seed))
+        return RandomPolicy(np.random.default_rng(seed))  # reseeded per episode by run_episode
     raise UsageError(f"unknown policy {name!r}; choose one of {', '.join(POLICIES)}")
 
 
-def run_episode(env, policy, seed: int, frames: list | None = None, frame_every: int = 5) -> dict:
-    """One episode; returns its metrics (see the module docstring)."""
+def run_episode(env, policy, seed: int, frames: list | None = None, frame_every: int = 10) -> dict:
+    """One episode reset with ``seed``; returns its metrics (see the module docstring). A policy
+    with its own generator (``rng``) is reseeded with ``seed`` too, so each episode is
+    reproducible on its own. With ``frames``, every ``frame_every``-th rendered frame is
+    appended at half size."""
     obs, _ = env.reset(seed=seed)
+    if hasattr(policy, "rng"):
+        policy.rng = np.random.default_rng(seed)
     agents = env.possible_agents
     episode_start = True
     state = None
     control_s, steps, info = 0.0, 0, {}
     start = env.unwrapped.snapshot()
     if frames is not None:
-        frames.append(env.render())
+        frames.append(env.render()[::2, ::2])
     while env.agents:
         batch = np.stack([obs[a] for a in agents])
         tic = time.perf_counter()
@@ -82,7 +94,7 @@ def run_episode(env, policy, seed: int, frames: list | None = None, frame_every:
         info = infos[agents[0]]
         steps += 1
         if frames is not None and steps % frame_every == 0:
-            frames.append(env.render())
+            frames.append(env.render()[::2, ::2])
     end = env.unwrapped.snapshot()
     errors = getattr(policy, "transport_errors", None)
     tracked = errors is not None and len(errors) > 0
@@ -118,7 +130,8 @@ def summarise(per_episode: list[dict]) -> dict:
         "mean_tracking_rmse_m": float(np.mean(rmse)) if rmse else None,
         "max_tracking_error_m": float(np.max(peak)) if peak else None,
         "collisions": int(sum(e["collisions"] for e in per_episode)),
-        "mean_control_ms": float(np.mean([e["mean_control_ms"] for e in per_episode])),
+        "mean_control_ms": sum(e["mean_control_ms"] * e["steps"] for e in per_episode)
+        / max(sum(e["steps"] for e in per_episode), 1),  # per call, pooled over all steps
     }
 
 
@@ -127,13 +140,19 @@ def evaluate(policy_name: str, scenario: str, episodes: int, seed: int, action_m
     """Run ``episodes`` episodes and return the results dict (see the module docstring)."""
     if policy_name not in POLICIES:
         raise UsageError(f"unknown policy {policy_name!r}; choose one of {', '.join(POLICIES)}")
+    if seed < 0:
+        raise UsageError(f"--seed must be >= 0, got {seed}")
+    if model is not None and policy_name not in LEARNED_POLICIES:
+        raise UsageError(f"--model is for learned policies; policy {policy_name!r} takes none")
+    if render is not None and render.suffix.lower() != ".gif":
+        raise UsageError(f"--render must be a .gif path, got {str(render)!r}")
     if scenario not in BUILTIN_SCENARIOS and not pathlib.Path(scenario).is_file():
         raise UsageError(f"scenario {scenario!r} is neither a built-in ({', '.join(BUILTIN_SCENARIOS)}) nor a file")
     try:
         env = transport_v0.parallel_env(scenario=scenario, action_mode=action_mode,
                                         render_mode="rgb_array" if render else None)
     except ValueError as exc:
-        raise UsageError(f"invalid scenario {scenario!r}: {exc}") from None
+        raise UsageError(f"invalid scenario {scenario!r}: {str(exc).splitlines()[0]}") from None
     policy = make_policy(policy_name, env, seed, model)
     per_episode = []
     bar = _progress(episodes, progress)
@@ -205,13 +224,18 @@ def main(argv=None) -> int:
             raise UsageError("--episodes must be >= 1")
         if args.model is not None and not args.model.is_file():
             raise UsageError(f"--model {str(args.model)!r} is not a file")
+        if args.out.is_dir():
+            raise UsageError(f"--out {str(args.out)!r} is a directory; give a file path")
+        try:
+            args.out.parent.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise UsageError(f"--out {str(args.out)!r}: cannot create its folder ({exc.strerror})") from None
         results = evaluate(args.policy, args.scenario, args.episodes, args.seed, args.action_mode, args.render,
                            args.model, progress=not args.quiet)
     except UsageError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     results["command"] = "python -m experiments.evaluate " + " ".join(sys.argv[1:] if argv is None else argv)
-    args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(results, indent=2, allow_nan=False))
     if not args.quiet:
         print(format_table(results))

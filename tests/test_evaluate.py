@@ -79,6 +79,9 @@ def test_scenario_file_and_render(tmp_path):
     (["--policy", "expert", "--episodes", "two"], "invalid int value"),
     (["--policy", "expert", "--model", "missing.zip"], "is not a file"),
     (["--scenario", "paper_convex"], "required: --policy"),
+    (["--policy", "expert", "--seed", "-1"], "--seed must be >= 0"),
+    (["--policy", "expert", "--render", "run.txt"], "must be a .gif"),
+    (["--policy", "random", "--model", "tests/conftest.py"], "takes none"),
 ])
 def test_bad_arguments_give_one_line_and_exit_2(tmp_path, capsys, args, message):
     code = evaluate.main([*args, "--out", str(tmp_path / "x.json"), "--quiet"])
@@ -94,3 +97,17 @@ def test_invalid_scenario_file_names_the_problem(tmp_path):
                            "--out", str(tmp_path / "x.json")], capture_output=True, text=True)
     assert proc.returncode == 2 and "unknown key 'wind'" in proc.stderr and "Traceback" not in proc.stderr
     assert proc.stderr.count("\n") == 1
+
+
+def test_out_that_is_a_directory_is_refused_before_running(tmp_path, capsys):
+    code = evaluate.main(["--policy", "expert", "--out", str(tmp_path), "--quiet"])
+    err = capsys.readouterr().err
+    assert code == 2 and "is a directory" in err and err.count("\n") == 1
+
+
+def test_random_policy_episodes_are_reproducible_on_their_own(tmp_path):
+    _, two = run(tmp_path, "--policy", "random", "--scenario", "paper_convex", "--episodes", "2", "--seed", "5",
+                 name="two.json")
+    _, one = run(tmp_path, "--policy", "random", "--scenario", "paper_convex", "--episodes", "1", "--seed", "6",
+                 name="one.json")
+    assert without_timing(two)["per_episode"][1] == without_timing(one)["per_episode"][0]

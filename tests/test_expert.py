@@ -107,3 +107,24 @@ def test_expert_params_are_validated():
         ExpertParams(drift_distance=0.0)
     with pytest.raises(TypeError, match="snapshot"):
         ExpertPolicy(object())
+
+
+def test_expert_replans_when_the_object_is_shoved_off_its_reference():
+    # Mid-transport, the object is knocked 0.3 m sideways (a disturbance no plan foresaw): the
+    # expert notices the drift, plans again from where things are, and still succeeds.
+    env = transport_v0.parallel_env(scenario="paper_concave", action_mode="velocity")
+    env.reset(seed=0)
+    policy = ExpertPolicy(env)
+    shoved = False
+    info = {}
+    while env.agents:
+        actions, _ = policy.predict(None)
+        _, _, _, _, infos = env.step({a: actions[i] for i, a in enumerate(env.possible_agents)})
+        info = infos["robot_0"]
+        if not shoved and policy.phase == "transport" and env.snapshot().time > 70.0:
+            body = env.unwrapped.world.object_body
+            body.position = (body.position.x + 0.3, body.position.y)
+            shoved = True
+    assert shoved and info["is_success"]
+    assert policy.replans >= 1 and any("object drift" in why for _, why in policy.replan_reasons)
+    assert len(policy.plans) >= 2

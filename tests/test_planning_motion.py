@@ -202,6 +202,47 @@ def test_lead_in_leg_starts_along_the_formation_direction():
     assert ref.object_pose(ref.duration)[2] == pytest.approx(turn, abs=1e-3) and turn < -0.9
     # without lead_in the same goal is straight: the followers would push 60 deg off their edge
     assert len(plan_transport(f.points, V, goal, [], arena, R, V_MAX, W_MAX).path) == 2
-    # a leg into a wall is refused
+    # a leg into an obstacle is refused: a bar above the object, the goal off to its right
+    bar = {"vertices": [[0.8, 2.5], [3.2, 2.5], [3.2, 2.7], [0.8, 2.7]]}
     with pytest.raises(NoPathError, match="lead-in"):
-        plan_transport(f.points, V, goal, [], (6.5, 2.4), R, V_MAX, W_MAX, lead_in=f.direction)
+        plan_transport(f.points, V, c0 + [3.0, 0.0], [bar], arena, R, V_MAX, W_MAX, lead_in=f.direction)
+
+
+def test_lead_in_when_the_way_ahead_is_blocked_and_turns_across_pi():
+    # The goal is straight ahead along u = +y but a disc blocks the line: the path still starts
+    # along u (the followers cannot push far off it), then goes round; without lead_in the
+    # Theta* path would start 12 deg off u.
+    _, V, _, _, _, _ = load("paper_concave")
+    f = proper_points(V, R, (0, 1))
+    c0 = np.asarray(shapely.Polygon(V).centroid.coords[0])
+    disc = {"center": [float(c0[0]) + 0.8, 3.0], "radius": 0.2}
+    goal = c0 + [0.0, 3.9]
+    arena = (6.5, 6.5)
+    ref = plan_transport(f.points, V, goal, [disc], arena, R, V_MAX, W_MAX, lead_in=f.direction)
+    first = ref.path[1] - ref.path[0]
+    assert np.allclose(first / np.hypot(*first), f.direction, atol=1e-9) and len(ref.path) >= 3
+    # (The full check_transport is not used here: its acceleration bounds, sized for single
+    # turns, are exceeded on such S-shaped detours with or without the lead-in.)
+    times, rows = samples(ref, ref.duration)
+    moving = (times > 0.5) & (times < ref.duration - 0.5)
+    assert np.all(rows[:, :, 3] <= DEFAULT_TRANSPORT.cruise_fraction * V_MAX + 1e-9) and np.all(rows[moving, :, 3] > 0)
+    jumps = np.abs(np.diff(rows[:, :, :3], axis=0))
+    assert jumps[..., :2].max() <= V_MAX * DT + 1e-9 and jumps[..., 2].max() <= W_MAX * DT + 1e-9
+    assert np.allclose(ref.object_pose(ref.duration)[:2], goal, atol=1e-6)
+    bare = plan_transport(f.points, V, goal, [disc], arena, R, V_MAX, W_MAX).path
+    assert abs(math.atan2(*(bare[1] - bare[0])[::-1]) - math.pi / 2) > math.radians(5)
+    # A formation heading -x that turns toward -y crosses heading +-pi: the reference stays
+    # continuous in heading and never stalls mid-way (a 2 pi jump used to collapse its speed).
+    g = proper_points(V, R, (-1, 0))
+    assert g.direction[0] < -0.99
+    arena = (8.0, 6.5)
+    shift = np.array([3.5, 1.5])  # room on the left and below
+    moved_V, moved_pts = V + shift, g.points + shift
+    ref = plan_transport(moved_pts, moved_V, c0 + shift + [-2.5, -1.2], [], arena, R, V_MAX, W_MAX, lead_in=g.direction)
+    times, rows = samples(ref, ref.duration)
+    headings = rows[:, :, 2]
+    assert np.ptp(headings[:, 0]) > 0.3 and (headings.max() > math.pi or headings.min() < -math.pi)  # it crossed
+    assert np.abs(np.diff(headings, axis=0)).max() <= W_MAX * DT + 1e-9
+    cruising = (times > 0.25 * ref.duration) & (times < 0.75 * ref.duration)
+    assert rows[cruising, :, 3].min() > 0.3 * DEFAULT_TRANSPORT.cruise_fraction * V_MAX
+    assert np.abs(rows[:, :, 4]).max() <= DEFAULT_TRANSPORT.omega_fraction * W_MAX + 1e-9

@@ -220,8 +220,10 @@ def _centreline(path: np.ndarray, b_max: float, params: TransportParams) -> tupl
     path = np.vstack([path[:1], path[1:][keep]])
     seg = np.diff(path, axis=0)
     lengths = np.hypot(*seg.T)
-    headings = np.arctan2(seg[:, 1], seg[:, 0])
-    turns = [(headings[k + 1] - headings[k] + math.pi) % (2 * math.pi) - math.pi for k in range(len(seg) - 1)]
+    # Unwrapped, so that each straight piece continues the heading its turn ended with (a turn
+    # across +-pi would otherwise jump by 2 pi where it meets the next piece).
+    headings = np.unwrap(np.arctan2(seg[:, 1], seg[:, 0]))
+    turns = [headings[k + 1] - headings[k] for k in range(len(seg) - 1)]
     blends = []
     for theta in turns:
         if abs(theta) < 1e-9:
@@ -275,26 +277,35 @@ def _centreline(path: np.ndarray, b_max: float, params: TransportParams) -> tupl
     return tuple(np.concatenate(a) for a in (s_out, x_out, y_out, psi_out, k_out))
 
 
+def _angle(a: np.ndarray, b: np.ndarray) -> float:
+    """Unsigned angle between two non-zero 2-vectors [rad]."""
+    return math.acos(max(-1.0, min(1.0, float(a @ b) / float(np.hypot(*a) * np.hypot(*b)))))
+
+
 def _lead_in_path(c0: np.ndarray, u: np.ndarray, goal: np.ndarray, space: FreeSpace, b_max: float,
                   params: TransportParams) -> np.ndarray:
-    """``[c0, c0 + l u, ..., goal]``: a straight leg along ``u`` as long as the turn toward the
-    rest of the path needs, then straight (or Theta*) to the goal; ``NoPathError`` if blocked."""
-    length = 0.0
-    for _ in range(6):  # the turn angle depends on where the leg ends: iterate to a fixed point
+    """``[c0, c0 + l u, ..., goal]``: a straight leg along ``u`` as long as the turn onto the rest
+    of the path needs, then the rest: straight to the goal, or a Theta* path when that is
+    blocked. ``NoPathError`` if the leg or the rest is blocked."""
+
+    def leg_and_rest(length: float) -> np.ndarray:
         P = c0 + length * u
-        d = goal - P
+        if not (space.point_clear(P) and space.segment_clear(c0, P)):
+            raise NoPathError("the lead-in leg along the formation's direction is blocked")
+        if space.segment_clear(P, goal):
+            return np.array([P, goal])
+        return shortcut(space, search(space, P, goal, refine=False).path)
+
+    length = 0.0
+    rest = leg_and_rest(length)
+    for _ in range(6):  # the turn angle depends on where the leg ends: iterate to a fixed point
+        d = rest[1] - rest[0]
         theta = math.atan2(u[0] * d[1] - u[1] * d[0], float(u @ d))
         need = _turn_length(theta, b_max, params)[1] + params.ds
         if need <= length + 1e-6:
             break
         length = need
-    P = c0 + length * u
-    if not (space.point_clear(c0) and space.point_clear(P) and space.segment_clear(c0, P)):
-        raise NoPathError("the lead-in leg along the formation's direction is blocked")
-    if space.segment_clear(P, goal):
-        rest = np.array([P, goal])
-    else:
-        rest = shortcut(space, search(space, P, goal, refine=False).path)
+        rest = leg_and_rest(length)
     path = np.vstack([c0[None], rest])
     return merge_corners(path, space, b_max, params) if len(path) > 3 else path
 
@@ -351,17 +362,18 @@ def plan_transport(formation_points: np.ndarray, object_vertices: Sequence[Seque
     pieces = _footprint(V, pts, R)
     rho = max(float(np.max(np.hypot(*(shapely.get_coordinates(p) - c0).T))) for p in pieces)  # circumradius
     margin = params.clearance_margin
-    rho = max(float(np.max(np.hypot(*(shapely.get_coordinates(p) - c0).T))) for p in pieces)
-    lead = None if lead_in is None else np.asarray(lead_in, dtype=float) / float(np.hypot(*lead_in))
     to_goal = goal - c0
-    off_axis = lead is not None and float(np.hypot(*to_goal)) > 1e-9 and \
-        math.acos(max(-1.0, min(1.0, float(lead @ to_goal) / float(np.hypot(*to_goal))))) > params.lead_in_tolerance
-    if float(np.hypot(*(goal - c0))) < 1e-9:
-        path = np.array([c0, goal])
-    elif off_axis:
+    if float(np.hypot(*to_goal)) < 1e-9:
+        rows = np.zeros((1, 3, 6))
+        rows[0, :, :2] = pts
+        return TransportReference(np.zeros(1), rows, np.array([[c0[0], c0[1], 0.0]]), np.array([c0, goal]))
+    lead = None if lead_in is None else np.asarray(lead_in, dtype=float) / float(np.hypot(*lead_in))
+    straight = _straight_clear(pieces, to_goal, obstacles, arena, margin)
+    off_axis = lead is not None and _angle(lead, to_goal) > params.lead_in_tolerance
+    if lead is not None and (off_axis or not straight):
         space = FreeSpace([(ob, rho + margin) for ob in obstacles], arena, rho + margin, resolution)
         path = _lead_in_path(c0, lead, goal, space, _lateral_extent(pts, c0, np.array([c0, c0 + lead])), params)
-    elif _straight_clear(pieces, goal - c0, obstacles, arena, margin):
+    elif straight:
         path = np.array([c0, goal])
     else:
         space = FreeSpace([(ob, rho + margin) for ob in obstacles], arena, rho + margin, resolution)
@@ -374,10 +386,6 @@ def plan_transport(formation_points: np.ndarray, object_vertices: Sequence[Seque
         except NoPathError as err:
             raise NoPathError(f"no path for the formation's footprint (circumradius {rho:.2f} m about the "
                               f"object's centroid): {err}") from None
-    if float(np.hypot(*(goal - c0))) < 1e-9:
-        rows = np.zeros((1, 3, 6))
-        rows[0, :, :2] = pts
-        return TransportReference(np.zeros(1), rows, np.array([[c0[0], c0[1], 0.0]]), path)
 
     psi0 = math.atan2(path[1, 1] - path[0, 1], path[1, 0] - path[0, 0])
     a, b = _body_offsets(pts, c0, psi0)

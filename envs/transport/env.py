@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import dataclasses
-import functools
 import math
 from collections.abc import Mapping
 
@@ -27,12 +26,14 @@ class RewardWeights:
     """Weights of the shared team reward (each term is reported in ``infos[a]["reward_terms"]``)."""
 
     progress: float = 10.0
-    """Per metre the object's centroid gets closer to the goal (potential-based shaping with
-    potential -distance and discount 1, so it cannot change the optimal policy) [1/m]."""
+    """Per metre the object's centroid gets closer to the goal [1/m]: potential-based shaping
+    with potential -distance and discount 1 (it leaves the optimal policy unchanged for the
+    undiscounted return; a learner discounting by gamma < 1 sees a slightly different task)."""
     success: float = 10.0
     """Once, on the step the object reaches the goal."""
     contact: float = 0.1
-    """Per step, per (robot or object) x (obstacle or wall) shape pair in contact."""
+    """Per step, per (robot or object) x (obstacle or wall) pymunk shape pair in contact at the
+    end of the step (a concave object's pieces and a corner's two walls count apart)."""
     effort: float = 0.01
     """Per step, times the mean over robots of |action|^2 (actions in [-1, 1]^2, so at most 2)."""
 
@@ -70,15 +71,16 @@ class TransportEnv(ParallelEnv, EzPickle):
     * ``action_mode="torque"``: (right, left) wheel torques, scaled to +-``tau_max`` [N m].
     * ``action_mode="velocity"``: (v, omega) set-points scaled to +-``v_max`` [m/s] and
       +-``omega_max`` [rad/s] (the paper's 0.08 m/s, 0.62 rad/s), realised by the robot's
-      firmware velocity servo (first-order, time constant 50 ms, torque-saturated; see
-      ``World.step``).
+      firmware velocity servo (PI, critically damped with T = 50 ms, torque-saturated, with
+      anti-windup; see ``World.step``).
     NaN/inf actions, wrong shapes, unknown or missing agents raise (see ``step``).
 
     ## Observation Space
     An egocentric float32 vector per agent (robot frame: x forward, y to the left), always finite
     and inside its Box (values are clipped to the bounds). With the default
     ``ObservationParams`` it has 71 entries; ``env.observation_layout`` slices it by name
-    (``env.observation_layout.get(obs, "ranges")``) and ``.table()`` prints this table:
+    (``env.observation_layout.get(obs, "ranges")``) and ``.table()`` renders this table (with
+    the field descriptions in full):
 
     | index | name | unit | low | high | description |
     |---|---|---|---|---|---|
@@ -112,6 +114,12 @@ class TransportEnv(ParallelEnv, EzPickle):
       within ``goal_tolerance`` of the goal.
     * Truncation (all agents): ``max_cycles`` steps (default 4000 = 400 s, see
       ``DEFAULT_MAX_CYCLES``).
+
+    ## Infos
+    ``infos[a]`` holds ``is_success`` (bool), ``collisions`` (new contacts with obstacles or
+    walls since reset, per shape pair), and after a step also ``contacts`` (shape pairs touching
+    obstacles or walls now) and ``reward_terms`` (dict: progress, success, contact, effort,
+    total). ``reset()`` gives the same keys, with zero contacts and terms.
 
     ## Privileged access
     ``env.unwrapped.snapshot()`` returns a read-only ``Snapshot`` of world-frame robot poses and
@@ -205,12 +213,12 @@ class TransportEnv(ParallelEnv, EzPickle):
         self._needs_reset = True
 
     # ------------------------------------------------------------------ spaces
-    @functools.lru_cache(maxsize=None)
     def observation_space(self, agent: str) -> spaces.Box:
+        """The agent's observation space (the same object on every call)."""
         return self._observation_spaces[agent]
 
-    @functools.lru_cache(maxsize=None)
     def action_space(self, agent: str) -> spaces.Box:
+        """The agent's action space (the same object on every call, so seeding it sticks)."""
         return self._action_spaces[agent]
 
     @property
@@ -240,7 +248,9 @@ class TransportEnv(ParallelEnv, EzPickle):
         if self._renderer is not None:
             self._renderer.reset(self)
         observations = self._observations()
-        infos = {a: {"is_success": False, "collisions": 0} for a in self.agents}
+        zero = {"progress": 0.0, "success": 0.0, "contact": 0.0, "effort": 0.0, "total": 0.0}
+        infos = {a: {"is_success": False, "reward_terms": dict(zero), "contacts": len(self.world.contact_pairs),
+                     "collisions": 0} for a in self.agents}
         return observations, infos
 
     def step(self, actions: Mapping):

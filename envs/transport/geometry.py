@@ -43,7 +43,7 @@ def polygon_centroid(vertices: Vertices) -> tuple[float, float]:
 
 
 def circumradius(vertices: Vertices, center: Sequence[float]) -> float:
-    """Largest distance from ``center`` to a vertex [m] (the polygon's support radius)."""
+    """Largest distance from ``center`` to a vertex [m]."""
     xy = np.asarray(vertices, dtype=float) - np.asarray(center, dtype=float)
     return float(np.sqrt((xy**2).sum(axis=1)).max())
 

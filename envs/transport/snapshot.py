@@ -37,7 +37,7 @@ class Snapshot:
     robot_lateral_velocities: np.ndarray
     """(3,) sideways speed in the robot frame [m/s]: zero unless a robot is sliding."""
     robot_object_contact: np.ndarray
-    """(3,) bool: robot touched the object during the last control step."""
+    """(3,) bool: robot touches the object at the end of the last control step."""
     object_pose: np.ndarray
     """(3,) [x, y, phi]: the object's centroid and its rotation since the start [rad]."""
     object_velocity: np.ndarray

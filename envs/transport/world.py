@@ -57,8 +57,8 @@ class PhysicsParams:
     """Thickness of the static wall boxes outside the arena border [m] (thick, so that a fast
     body cannot tunnel through in one substep)."""
     velocity_servo_time_constant: float = 0.05
-    """Velocity action mode: first-order time constant of the robots' firmware velocity loop [s]
-    (see ``World.step``)."""
+    """Velocity action mode: time constant T of the robots' firmware PI velocity loop
+    (critically damped, both poles at -1/T; see ``World.step``) [s]."""
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.control_dt) and self.control_dt > 0):
@@ -227,8 +227,6 @@ class World:
         self._add_object()
         self._add_robots()
         self._install_contact_handlers()
-        self.time = 0.0
-        self.steps = 0
 
     # ------------------------------------------------------------------ building
     def _add_walls(self) -> None:
@@ -292,7 +290,6 @@ class World:
         self.space.add(pivot, gear)
         self.object_body = body
         self.object_local_vertices = local
-        self.object_pieces = pieces
 
     def _add_robots(self) -> None:
         rp = self.robot
@@ -319,7 +316,9 @@ class World:
         self.contact_pairs: set = set()
         """(robot or object) x (obstacle or wall) shape pairs in contact now, as (id, id)."""
         self.collision_count = 0
-        """New robot/object contacts with obstacles or walls since the world was built."""
+        """New robot/object contacts with obstacles or walls since the world was built. Counted
+        per pair of pymunk shapes, so one touch of a concave object (several convex pieces), of
+        a decomposed polygon obstacle, or of two wall boxes at once in a corner counts each pair."""
         self._object_touches = [0, 0, 0]
 
         def hazard_begin(arbiter, space, data):
@@ -392,8 +391,6 @@ class World:
             _substeps(self.space._space, self._robot_ptrs, _FAST, items, servo, self.physics.substeps, dt, lateral_max)
         else:
             _substeps(self.space, self.robot_bodies, _PUBLIC, items, servo, self.physics.substeps, dt, lateral_max)
-        self.steps += 1
-        self.time = self.steps * self.physics.control_dt
 
     # ------------------------------------------------------------------ reading
     def robot_state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
