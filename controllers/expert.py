@@ -95,6 +95,9 @@ class ExpertParams:
     """When planning fails, every robot within 2R of the object drives straight away from it
     (forward or in reverse, whichever its heading allows; the others stand still) for this
     long, then planning is tried again [s]."""
+    backoff_max: float = 16.0
+    """The back-off doubles after each planning failure in a row, up to this long [s] (planning
+    can take a second when every candidate fails; a hopeless state is not re-planned every 2 s)."""
     backoff_speed: float = 0.5
     """Back-off speed as a fraction of v_max [-]."""
     stage_turns: tuple[float, ...] = (math.radians(90.0), math.radians(60.0), math.radians(35.0))
@@ -123,7 +126,7 @@ class ExpertParams:
         if not (self.stage_turns and all(isinstance(t, (int, float)) and 0 < t <= math.pi for t in self.stage_turns)):
             raise ValueError(f"ExpertParams.stage_turns must be a non-empty tuple of angles in (0, pi] [rad], got {self.stage_turns!r}")
         for name in ("resolution", "settle_time", "arrival_tolerance", "approach_timeout", "contact_timeout", "stuck_distance",
-                     "drift_distance", "drift_angle", "seek_rate", "seek_max", "walk_cost", "push_cost", "retry_cost", "overtime", "backoff_time", "backoff_speed", "straight_push_angle"):
+                     "drift_distance", "drift_angle", "seek_rate", "seek_max", "walk_cost", "push_cost", "retry_cost", "overtime", "backoff_time", "backoff_max", "backoff_speed", "straight_push_angle"):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise ValueError(f"ExpertParams.{name} must be finite and > 0, got {value!r}")
@@ -210,6 +213,7 @@ class ExpertPolicy:
         self._advance = np.zeros(3)
         self._followers: list[int] = []
         self._roles: list[int] = [0, 1, 2]
+        self._plan_failures = 0
         self._object_phi0 = 0.0
         self._failures: dict[tuple, int] = {}
         """Transport failures per formation (keyed by its followers' points in the object's
@@ -267,7 +271,7 @@ class ExpertPolicy:
         p = self.params
         tau = snap.time - self._phase_start
         if self.phase == "backoff":
-            if tau >= p.backoff_time:
+            if tau >= min(p.backoff_time * 2.0 ** (self._plan_failures - 1), p.backoff_max):
                 self.phase = "calculate"
                 self._calculate(snap)
                 return self._reference(snap)
@@ -329,8 +333,10 @@ class ExpertPolicy:
             plan = self._make_plan(snap)
         except (NoFormationError, NoPathError, PlanningError) as err:
             self.replan_reasons.append((snap.time, f"planning failed: {err}"))
+            self._plan_failures += 1
             self._start("backoff", snap)
             return
+        self._plan_failures = 0
         self.plans.append(plan)
         self._followers = [i for i in range(3) if self._roles[i] != 0]
         self._start("approach", snap)
