@@ -78,3 +78,5 @@ def test_unknown_keyword_rejected():
         transport_v0.parallel_env(render_mode="ansi")
     with pytest.raises(ValueError, match="max_cycles"):
         transport_v0.parallel_env(max_cycles=0)
+    with pytest.raises(ValueError, match="max_cycles"):
+        transport_v0.parallel_env(max_cycles=True)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 from collections.abc import Mapping
 
 import numpy as np
@@ -160,7 +161,7 @@ class TransportEnv(ParallelEnv, EzPickle):
 
     def __init__(
         self,
-        scenario: str | Mapping = "paper_concave",
+        scenario: str | os.PathLike | dict = "paper_concave",
         action_mode: str = "torque",
         render_mode: str | None = None,
         max_cycles: int = DEFAULT_MAX_CYCLES,
@@ -176,7 +177,7 @@ class TransportEnv(ParallelEnv, EzPickle):
             raise ValueError(f"action_mode must be one of {ACTION_MODES}, got {action_mode!r}")
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, got {render_mode!r}")
-        if not (isinstance(max_cycles, (int, np.integer)) and max_cycles >= 1):
+        if isinstance(max_cycles, bool) or not (isinstance(max_cycles, (int, np.integer)) and max_cycles >= 1):
             raise ValueError(f"max_cycles must be a positive integer, got {max_cycles!r}")
         for name, value, cls in (("robot", robot, RobotParams), ("physics", physics, PhysicsParams),
                                  ("observation", observation, ObservationParams), ("reward", reward, RewardWeights)):

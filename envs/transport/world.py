@@ -63,9 +63,9 @@ class PhysicsParams:
     def __post_init__(self) -> None:
         if not (math.isfinite(self.control_dt) and self.control_dt > 0):
             raise ValueError(f"PhysicsParams.control_dt must be positive, got {self.control_dt!r}")
-        if not (isinstance(self.substeps, int) and self.substeps >= 1):
+        if isinstance(self.substeps, bool) or not (isinstance(self.substeps, int) and self.substeps >= 1):
             raise ValueError(f"PhysicsParams.substeps must be an integer >= 1, got {self.substeps!r}")
-        if not (isinstance(self.solver_iterations, int) and self.solver_iterations >= 1):
+        if isinstance(self.solver_iterations, bool) or not (isinstance(self.solver_iterations, int) and self.solver_iterations >= 1):
             raise ValueError("PhysicsParams.solver_iterations must be an integer >= 1")
         if not (math.isfinite(self.collision_slop) and self.collision_slop >= 0):
             raise ValueError(f"PhysicsParams.collision_slop must be >= 0 [m], got {self.collision_slop!r}")
