@@ -50,6 +50,7 @@ from .kinematic import kinematic_smc, wrap_angle
 from .planning import NoFormationError, NoPathError, assign_robots, plan_approach, plan_path, plan_transport, ranked_formations
 from .planning.approach import DEFAULT_APPROACH, ApproachParams
 from .planning.formation import PAPER_FORMATION, FormationParams
+from .planning.timing import angle_between
 from .planning.transport import DEFAULT_TRANSPORT, TransportParams
 from .presets import ControllerPreset, get_preset
 
@@ -365,7 +366,7 @@ class ExpertPolicy:
             except NoPathError:
                 pass
         side = 1.0 if u[0] * to_goal[1] - u[1] * to_goal[0] >= 0 else -1.0
-        misalign = math.acos(max(-1.0, min(1.0, float(u @ to_goal) / float(np.hypot(*to_goal)))))
+        misalign = angle_between(u, to_goal)
         for turn in p.stage_turns:
             phi = side * min(turn, misalign)
             leg = p.stage_leg
@@ -394,7 +395,7 @@ class ExpertPolicy:
         next to where the robots stand wins over a slightly better aligned one across the
         object, and one that keeps failing gives way."""
         u = formation.direction
-        angle = math.acos(max(-1.0, min(1.0, float(u @ direction) / float(np.hypot(*direction)))))
+        angle = angle_between(u, direction)
         pts, positions = formation.points, snap.robot_poses[:, :2]
         leader = float(np.hypot(*(positions[0] - pts[0])))
         followers = min(float(np.hypot(*(positions[1] - pts[a])) + np.hypot(*(positions[2] - pts[b])))

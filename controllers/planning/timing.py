@@ -5,6 +5,11 @@ from __future__ import annotations
 import math
 
 
+def angle_between(a, b) -> float:
+    """Unsigned angle between two non-zero 2-vectors [rad], in [0, pi]."""
+    return math.acos(max(-1.0, min(1.0, float(a @ b) / float(math.hypot(*a) * math.hypot(*b)))))
+
+
 def wrap_angle(angle: float) -> float:
     """Angle [rad] wrapped to [-pi, pi)."""
     return (angle + math.pi) % (2.0 * math.pi) - math.pi

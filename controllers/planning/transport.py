@@ -43,6 +43,7 @@ from envs.transport.params import PAPER_ROBOT
 from .formation import ccw_vertices
 from .geometry import Circle, FreeSpace, inflate, obstacle_distance, parse_obstacle
 from .theta_star import NoPathError, search, shortcut
+from .timing import angle_between
 
 
 @dataclasses.dataclass(frozen=True)
@@ -277,11 +278,6 @@ def _centreline(path: np.ndarray, b_max: float, params: TransportParams) -> tupl
     return tuple(np.concatenate(a) for a in (s_out, x_out, y_out, psi_out, k_out))
 
 
-def _angle(a: np.ndarray, b: np.ndarray) -> float:
-    """Unsigned angle between two non-zero 2-vectors [rad]."""
-    return math.acos(max(-1.0, min(1.0, float(a @ b) / float(np.hypot(*a) * np.hypot(*b)))))
-
-
 def _lead_in_path(c0: np.ndarray, u: np.ndarray, goal: np.ndarray, space: FreeSpace, b_max: float,
                   params: TransportParams) -> np.ndarray:
     """``[c0, c0 + l u, ..., goal]``: a straight leg along ``u`` as long as the turn onto the rest
@@ -369,7 +365,7 @@ def plan_transport(formation_points: np.ndarray, object_vertices: Sequence[Seque
         return TransportReference(np.zeros(1), rows, np.array([[c0[0], c0[1], 0.0]]), np.array([c0, goal]))
     lead = None if lead_in is None else np.asarray(lead_in, dtype=float) / float(np.hypot(*lead_in))
     straight = _straight_clear(pieces, to_goal, obstacles, arena, margin)
-    off_axis = lead is not None and _angle(lead, to_goal) > params.lead_in_tolerance
+    off_axis = lead is not None and angle_between(lead, to_goal) > params.lead_in_tolerance
     if lead is not None and (off_axis or not straight):
         space = FreeSpace([(ob, rho + margin) for ob in obstacles], arena, rho + margin, resolution)
         path = _lead_in_path(c0, lead, goal, space, _lateral_extent(pts, c0, np.array([c0, c0 + lead])), params)
