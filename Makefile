@@ -1,19 +1,24 @@
-# Two entry points for a fresh machine (see README.md): `make demo` and `make test`.
+# Entry points for a fresh machine (see README.md): `make run` (the main job: the quick
+# expert-versus-RL experiment), `make test`, and `make demo` (one expert rollout as a GIF).
 # Each creates .venv at the repo root on first use and re-installs only when pyproject.toml changes.
 PYTHON ?= python3
 VENV := .venv
 STAMP := $(VENV)/.installed-dev
+CONFIG ?= experiments/configs/quick.yaml
 export SDL_VIDEODRIVER ?= dummy
 export SDL_AUDIODRIVER ?= dummy
 export MPLBACKEND ?= Agg
 
-.PHONY: demo test
+.PHONY: run demo test
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(VENV)/bin/python -m pip install --quiet --upgrade pip
 	$(VENV)/bin/python -m pip install --quiet -e '.[dev]'
 	touch $(STAMP)
+
+run: $(STAMP)
+	$(VENV)/bin/python -m experiments.run $(CONFIG) --jobs 2
 
 demo: $(STAMP)
 	$(VENV)/bin/python -m experiments.demo --out results/demo

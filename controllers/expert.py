@@ -184,7 +184,8 @@ class ExpertPolicy:
 
     Attributes read by evaluation and plots: ``phase``, ``plans`` (every ``Plan`` made this
     episode), ``replans``, ``transport_errors`` (per transport step, the (3,) robot position
-    errors to the reference [m]), ``log`` (per step, a dict: ``time`` [s], ``phase``, ``poses``
+    errors to the reference [m]), ``reference_errors`` (the same for every step with a
+    reference: approach and transport), ``log`` (per step, a dict: ``time`` [s], ``phase``, ``poses``
     (3, 3), ``velocities`` (3, 2) measured (v, omega), ``object_pose`` (3,), ``reference`` (3, 6)
     rows (x, y, theta, v, omega, vdot) or None while backing off, ``command`` (3, 2) the
     kinematic controller's (v_d, omega_d)).
@@ -208,6 +209,9 @@ class ExpertPolicy:
         self.replan_reasons: list[tuple[float, str]] = []
         """(time [s], why) for every re-plan, including failed planning attempts."""
         self.transport_errors: list[np.ndarray] = []
+        self.reference_errors: list[np.ndarray] = []
+        """Per step with a reference (approach and transport, not backing off), the (3,) robot
+        position errors to it [m]."""
         self.log: list[dict] = []
         self._phase_start = 0.0
         self._no_contact = np.zeros(3)
@@ -216,6 +220,7 @@ class ExpertPolicy:
         self._roles: list[int] = [0, 1, 2]
         self._plan_failures = 0
         self._object_phi0 = 0.0
+        self._referenced = False
         self._failures: dict[tuple, int] = {}
         """Transport failures per formation (keyed by its followers' points in the object's
         frame), so that a formation that keeps failing gives way to another."""
@@ -231,24 +236,48 @@ class ExpertPolicy:
         return self.act(self._source.snapshot()), state
 
     def act(self, snap: Snapshot) -> np.ndarray:
-        """Actions for the snapshot's state (see ``predict``)."""
+        """Actions for the snapshot's state (see ``predict``): ``control(snap, reference(snap))``."""
+        return self.control(snap, self.reference(snap))
+
+    def reference(self, snap: Snapshot) -> np.ndarray | None:
+        """Advance the state machine (planning at phase changes) and return this step's (3, 6)
+        reference rows (x [m], y [m], theta [rad], v [m/s], omega [rad/s], vdot [m/s^2]) in
+        robot order, or None while backing off. A learned controller can track these rows in
+        place of ``control`` (``baselines.tracking``)."""
         rp = snap.robot_params
         if self._ismc is None or self._ismc.robot != rp:
             self._ismc = AdaptiveISMC(self.preset.dynamic, robot=rp, n_robots=3)
-        if snap.step == 0 and self.log:
+        if snap.step == 0 and (self.log or self._referenced):
             self.reset()
+        self._referenced = True
         if self.phase == "calculate":
             self._calculate(snap)
         rows = self._reference(snap)
-        if rows is None:  # backing off: robots next to the object drive straight away from it
-            centres = shapely.points(snap.robot_poses[:, :2])
-            body = shapely.Polygon(snap.object_vertices)
-            nearest = shapely.get_coordinates(shapely.shortest_line(centres, body))[1::2]
-            away = snap.robot_poses[:, :2] - nearest  # from the object's nearest point
-            facing = np.cos(snap.robot_poses[:, 2]) * away[:, 0] + np.sin(snap.robot_poses[:, 2]) * away[:, 1]
-            near = shapely.distance(body, centres) < 2 * rp.radius
-            v = np.where(near, np.where(facing >= 0, 1.0, -1.0) * self.params.backoff_speed * rp.v_max, 0.0)
-            w = np.zeros(3)
+        if rows is not None:
+            self.reference_errors.append(np.hypot(*(snap.robot_poses[:, :2] - rows[:, :2]).T))
+        return rows
+
+    def backoff_command(self, snap: Snapshot) -> tuple[np.ndarray, np.ndarray]:
+        """(v [m/s], omega [rad/s]) per robot while backing off: robots within 2R of the object
+        drive straight away from its nearest point (forward or in reverse, whichever their
+        heading allows) at ``backoff_speed`` x v_max; the others stand still."""
+        rp = snap.robot_params
+        centres = shapely.points(snap.robot_poses[:, :2])
+        body = shapely.Polygon(snap.object_vertices)
+        nearest = shapely.get_coordinates(shapely.shortest_line(centres, body))[1::2]
+        away = snap.robot_poses[:, :2] - nearest  # from the object's nearest point
+        facing = np.cos(snap.robot_poses[:, 2]) * away[:, 0] + np.sin(snap.robot_poses[:, 2]) * away[:, 1]
+        near = shapely.distance(body, centres) < 2 * rp.radius
+        v = np.where(near, np.where(facing >= 0, 1.0, -1.0) * self.params.backoff_speed * rp.v_max, 0.0)
+        return v, np.zeros(3)
+
+    def control(self, snap: Snapshot, rows: np.ndarray | None) -> np.ndarray:
+        """(3, 2) env actions in [-1, 1] that track ``rows`` (from ``reference``): the kinematic
+        SMC (Eqs. 26-36) gives (v_d, omega_d); in torque mode the adaptive ISMC (Eqs. 37-44)
+        turns them into wheel torques. ``rows=None`` drives ``backoff_command``."""
+        rp = snap.robot_params
+        if rows is None:
+            v, w = self.backoff_command(snap)
         else:
             v, w = kinematic_smc(snap.robot_poses, rows[:, :3], rows[:, 3], rows[:, 4], rows[:, 5], self.preset.kinematic)
         self.log.append({"time": snap.time, "phase": self.phase, "poses": snap.robot_poses.copy(),

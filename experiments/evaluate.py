@@ -2,6 +2,8 @@
 
     python -m experiments.evaluate --policy expert --scenario paper_concave --episodes 20 --seed 0 \\
         --out results.json [--render run.gif] [--action-mode torque]
+    python -m experiments.evaluate --policy ppo --model DIR/final_model.zip --scenario paper_convex \\
+        --episodes 20 --seed 0 --out r.json
 
 Episode i is reset with seed ``--seed + i`` (with ``--scenario random`` that draws scenario i).
 Every policy goes through the same loop and answers ``predict(observation, state,
@@ -12,7 +14,9 @@ The JSON written to ``--out`` (all times in seconds, lengths in metres):
 * ``episodes``, ``success_rate``, ``mean_episode_time_s``;
 * ``mean_tracking_rmse_m``: the mean over episodes of each episode's RMS position error of all
   robots to their reference during the transport phase (null for policies with no
-  reference), ``max_tracking_error_m`` (the largest such error; null too);
+  reference, or none that reached transport), ``max_tracking_error_m`` (the largest such
+  error; null too), ``mean_reference_rmse_m`` (the same RMS over every step with a reference,
+  approach included: the ``track`` task's tracking figure, filled once the planner has planned);
 * ``collisions``: new robot/object contacts with obstacles and walls, summed over episodes
   (counted per pair of pymunk shapes: see ``World.collision_count``);
 * ``mean_control_ms``: wall-clock time per ``predict`` call over all steps, planning included
@@ -21,7 +25,14 @@ The JSON written to ``--out`` (all times in seconds, lengths in metres):
   family), ``obstacles`` (count), ``bends`` (of the random generator's corridor: 1 = a turning
   case), ``steps``, ``final_goal_distance_m``, ``replans`` (expert), and ``phase`` (expert, at
   the end);
-* ``policy``, ``scenario``, ``action_mode``, ``seed``, ``command``.
+* ``policy``, ``scenario``, ``action_mode``, ``seed``, ``command``, ``model`` (the ``--model``
+  path or null) and ``task`` (a learned model's training task, ``transport`` or ``track``;
+  null for expert and random).
+
+Learned policies (``ppo``, ``sac``, ``td3``, ``bc``, ``bc_ppo``) need ``--model``, a model
+written by ``baselines.train`` (its folder's config.yml says the wrapper, task and action mode;
+a mismatched ``--policy`` or ``--action-mode`` is an error). A ``track`` model runs the paper's
+planner for its references, and its tracking figures are filled like the expert's.
 
 Bad arguments (unknown policy, missing file, invalid scenario, negative seed, a ``--render``
 path that is not a .gif, ``--model`` for a policy that takes none) print one line and exit 2,
@@ -42,9 +53,9 @@ import numpy as np
 from envs import transport_v0
 from envs.transport.scenario import BUILTIN_NAMES as BUILTIN_SCENARIOS
 
-POLICIES = ("expert", "random")
-LEARNED_POLICIES: tuple[str, ...] = ()
-"""Policies that load a ``--model`` (none yet: the learned baselines come with a later issue)."""
+LEARNED_POLICIES = ("ppo", "sac", "td3", "bc", "bc_ppo")
+"""Policies that load a ``--model`` trained by ``baselines.train`` (``baselines.policies``)."""
+POLICIES = ("expert", "random", *LEARNED_POLICIES)
 
 
 class UsageError(Exception):
@@ -66,14 +77,28 @@ def make_policy(name: str, env, seed: int, model: pathlib.Path | None):
         from controllers.policy import RandomPolicy
 
         return RandomPolicy(np.random.default_rng(seed))  # reseeded per episode by run_episode
+    if name in LEARNED_POLICIES:
+        from baselines.policies import LearnedPolicy
+        from baselines.train import ConfigError
+
+        try:
+            return LearnedPolicy(model, env, algo=name)
+        except (ConfigError, ValueError, OSError) as exc:
+            raise UsageError(f"--model {str(model)!r}: {exc}") from None
     raise UsageError(f"unknown policy {name!r}; choose one of {', '.join(POLICIES)}")
 
 
-def run_episode(env, policy, seed: int, frames: list | None = None, frame_every: int = 10) -> dict:
+def run_episode(env, policy, seed: int, frames: list | None = None, frame_every: int = 10,
+                trajectory: dict | None = None) -> dict:
     """One episode reset with ``seed``; returns its metrics (see the module docstring). A policy
     with its own generator (``rng``) is reseeded with ``seed`` too, so each episode is
     reproducible on its own. With ``frames``, every ``frame_every``-th rendered frame is
-    appended at half size."""
+    appended at half size. With ``trajectory`` (a dict), it is filled with numpy arrays:
+    ``time`` (T,) [s], ``robot_poses`` (T, 3, 3) and ``object_pose`` (T, 3) [m, m, rad] from the
+    reset on, ``goal`` (2,), ``goal_tolerance``, ``arena`` (2,), ``object_vertices`` (N, 2) at
+    the reset, and ``tracking_errors`` (K, 3) [m] (the policy's ``reference_errors``: per step
+    with a planner reference, approach and transport, the robots' position errors to it, 0.1 s
+    apart while the reference runs; (0, 3) for policies with none)."""
     obs, _ = env.reset(seed=seed)
     if hasattr(policy, "rng"):
         policy.rng = np.random.default_rng(seed)
@@ -84,6 +109,8 @@ def run_episode(env, policy, seed: int, frames: list | None = None, frame_every:
     start = env.unwrapped.snapshot()
     if frames is not None:
         frames.append(env.render()[::2, ::2])
+    poses = [start.robot_poses.copy()] if trajectory is not None else None
+    objects = [start.object_pose.copy()] if trajectory is not None else None
     while env.agents:
         batch = np.stack([obs[a] for a in agents])
         tic = time.perf_counter()
@@ -95,10 +122,21 @@ def run_episode(env, policy, seed: int, frames: list | None = None, frame_every:
         steps += 1
         if frames is not None and steps % frame_every == 0:
             frames.append(env.render()[::2, ::2])
+        if trajectory is not None:
+            snap = env.unwrapped.snapshot()
+            poses.append(snap.robot_poses.copy())
+            objects.append(snap.object_pose.copy())
     end = env.unwrapped.snapshot()
     errors = getattr(policy, "transport_errors", None)
+    ref_errors = getattr(policy, "reference_errors", None)
+    if trajectory is not None:
+        trajectory.update(time=np.arange(len(poses)) * end.control_dt, robot_poses=np.array(poses),
+                          object_pose=np.array(objects), goal=np.array(end.goal), goal_tolerance=end.goal_tolerance,
+                          arena=np.array(end.arena, dtype=float), object_vertices=np.array(start.object_vertices),
+                          tracking_errors=np.array(ref_errors, dtype=float).reshape(-1, 3) if ref_errors else np.zeros((0, 3)))
     tracked = errors is not None and len(errors) > 0
     errors = np.asarray(errors) if tracked else None
+    ref_errors = np.asarray(ref_errors) if ref_errors else None
     sc = env.unwrapped.scenario
     return {
         "seed": seed,
@@ -112,6 +150,7 @@ def run_episode(env, policy, seed: int, frames: list | None = None, frame_every:
         "final_goal_distance_m": float(np.hypot(*(end.goal - end.object_pose[:2]))),
         "tracking_rmse_m": float(np.sqrt(np.mean(errors**2))) if tracked else None,
         "max_tracking_error_m": float(errors.max()) if tracked else None,
+        "reference_rmse_m": float(np.sqrt(np.mean(ref_errors**2))) if ref_errors is not None else None,
         "collisions": end.collisions - start.collisions,
         "mean_control_ms": 1e3 * control_s / max(steps, 1),
         "replans": getattr(policy, "replans", None),
@@ -123,11 +162,13 @@ def summarise(per_episode: list[dict]) -> dict:
     """Aggregate figures over episodes (tracking figures over the episodes that have them)."""
     rmse = [e["tracking_rmse_m"] for e in per_episode if e["tracking_rmse_m"] is not None]
     peak = [e["max_tracking_error_m"] for e in per_episode if e["max_tracking_error_m"] is not None]
+    ref = [e["reference_rmse_m"] for e in per_episode if e["reference_rmse_m"] is not None]
     return {
         "episodes": len(per_episode),
         "success_rate": float(np.mean([e["success"] for e in per_episode])),
         "mean_episode_time_s": float(np.mean([e["episode_time_s"] for e in per_episode])),
         "mean_tracking_rmse_m": float(np.mean(rmse)) if rmse else None,
+        "mean_reference_rmse_m": float(np.mean(ref)) if ref else None,
         "max_tracking_error_m": float(np.max(peak)) if peak else None,
         "collisions": int(sum(e["collisions"] for e in per_episode)),
         "mean_control_ms": sum(e["mean_control_ms"] * e["steps"] for e in per_episode)
@@ -144,6 +185,8 @@ def evaluate(policy_name: str, scenario: str, episodes: int, seed: int, action_m
         raise UsageError(f"--seed must be >= 0, got {seed}")
     if model is not None and policy_name not in LEARNED_POLICIES:
         raise UsageError(f"--model is for learned policies; policy {policy_name!r} takes none")
+    if model is None and policy_name in LEARNED_POLICIES:
+        raise UsageError(f"--policy {policy_name} needs --model (a .zip written by baselines.train)")
     if render is not None and render.suffix.lower() != ".gif":
         raise UsageError(f"--render must be a .gif path, got {str(render)!r}")
     if scenario not in BUILTIN_SCENARIOS and not pathlib.Path(scenario).is_file():
@@ -167,7 +210,9 @@ def evaluate(policy_name: str, scenario: str, episodes: int, seed: int, action_m
         bar.update(1)
     bar.close()
     env.close()
-    results = {"policy": policy_name, "scenario": scenario, "action_mode": action_mode, "seed": seed}
+    results = {"policy": policy_name, "scenario": scenario, "action_mode": action_mode, "seed": seed,
+               "model": None if model is None else str(model),
+               "task": getattr(getattr(policy, "config", None), "task", None)}
     results.update(summarise(per_episode))
     results["per_episode"] = per_episode
     return results

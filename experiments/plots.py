@@ -132,14 +132,7 @@ def plot_trajectories(path: pathlib.Path, *, title: str, poses: np.ndarray, phas
     if any(p in ("backoff", "calculate") for p in phases):
         handles.append(Line2D([], [], color="0.3", linestyle=":", label="robot path, backing off"))
     ax.legend(handles=handles, fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
-    margin = 0.1
-    ax.set_xlim(-margin, arena[0] + margin)
-    ax.set_ylim(-margin, arena[1] + margin)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.set_title(title, fontsize=10)
-    ax.grid(True, alpha=0.25)
+    frame_arena(ax, arena, title)
     fig.tight_layout()
     fig.savefig(path, dpi=110, bbox_inches="tight")
     plt.close(fig)
@@ -177,3 +170,14 @@ def plot_tracking(path: pathlib.Path, *, title: str, time: np.ndarray, pose_erro
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
+
+
+def frame_arena(ax, arena: tuple[float, float], title: str, margin: float = 0.1) -> None:
+    """Equal-aspect axes over the arena plus ``margin`` [m], labelled in metres, with a light grid."""
+    ax.set_xlim(-margin, arena[0] + margin)
+    ax.set_ylim(-margin, arena[1] + margin)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title(title, fontsize=10)
+    ax.grid(True, alpha=0.25)

@@ -12,9 +12,11 @@ import yaml
 from experiments import evaluate
 
 TOP = {"episodes", "success_rate", "mean_episode_time_s", "mean_tracking_rmse_m", "max_tracking_error_m",
-       "collisions", "mean_control_ms", "per_episode", "policy", "scenario", "action_mode", "seed", "command"}
+       "mean_reference_rmse_m", "collisions", "mean_control_ms", "per_episode", "policy", "scenario", "action_mode",
+       "seed", "command", "model", "task"}
 EPISODE = {"seed", "scenario", "kind", "obstacles", "bends", "success", "episode_time_s", "steps", "final_goal_distance_m",
-           "tracking_rmse_m", "max_tracking_error_m", "collisions", "mean_control_ms", "replans", "phase"}
+           "tracking_rmse_m", "max_tracking_error_m", "reference_rmse_m", "collisions", "mean_control_ms", "replans",
+           "phase"}
 
 
 def run(tmp_path, *args, name="out.json"):
@@ -36,6 +38,9 @@ def test_expert_results_follow_the_schema(tmp_path):
     assert set(ep) == EPISODE
     assert ep["success"] is True and res["success_rate"] == 1.0
     assert 0 < res["mean_tracking_rmse_m"] < 0.015 and res["max_tracking_error_m"] >= res["mean_tracking_rmse_m"]
+    # over approach and transport; the approach is tracked more tightly than the pushing
+    assert 0 < res["mean_reference_rmse_m"] < res["mean_tracking_rmse_m"]
+    assert res["model"] is None and res["task"] is None
     assert res["mean_episode_time_s"] == pytest.approx(ep["steps"] * 0.1)
     assert isinstance(res["collisions"], int) and res["mean_control_ms"] > 0
     assert ep["scenario"] == "paper_concave" and ep["phase"] == "transport"
@@ -47,6 +52,7 @@ def test_random_policy_has_no_tracking_and_seeds_follow_the_episode(tmp_path):
     assert code == 0 and res["action_mode"] == "velocity"
     assert [e["seed"] for e in res["per_episode"]] == [40, 41, 42]
     assert res["mean_tracking_rmse_m"] is None and res["max_tracking_error_m"] is None
+    assert res["mean_reference_rmse_m"] is None
     assert all(e["tracking_rmse_m"] is None and e["replans"] is None for e in res["per_episode"])
     assert res["success_rate"] == 0.0  # random actions do not transport anything in 400 s
     assert len({e["kind"] + str(e["final_goal_distance_m"]) for e in res["per_episode"]}) == 3
@@ -73,7 +79,7 @@ def test_scenario_file_and_render(tmp_path):
 
 
 @pytest.mark.parametrize("args,message", [
-    (["--policy", "ppo"], "unknown policy 'ppo'"),
+    (["--policy", "dqn"], "unknown policy 'dqn'"),
     (["--policy", "expert", "--scenario", "no/such.yaml"], "neither a built-in"),
     (["--policy", "expert", "--episodes", "0"], "--episodes must be >= 1"),
     (["--policy", "expert", "--episodes", "two"], "invalid int value"),

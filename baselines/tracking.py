@@ -1,0 +1,208 @@
+"""The ``track`` task: the paper's planner supplies per-robot references; a learned controller
+tracks them.
+
+``ReferenceGenerator`` runs the expert's planner and state machine (``ExpertPolicy.reference``:
+calculate, approach, transport, re-plan, back off) on the env's privileged snapshot and hands
+out each step's (3, 6) reference rows (x_w, y_w, theta_w, v_w, omega_w, vdot_w). The sliding-mode
+controllers that the expert would use on the same rows are ``ReferenceGenerator.smc_action``.
+
+``TrackingParallelEnv`` wraps a ``transport_v0`` ParallelEnv: every agent's observation gets
+``REFERENCE_FIELDS`` appended (its reference expressed relative to the robot), and every
+agent's reward gets the tracking penalty ``TrackingWeights`` added to the team reward. It lives
+outside ``envs/`` because it depends on the planner (``controllers``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+from gymnasium import spaces
+from pettingzoo import ParallelEnv
+
+from controllers.expert import ExpertParams, ExpertPolicy
+from controllers.kinematic import wrap_angle
+
+REFERENCE_FIELDS = ("ref_x", "ref_y", "ref_cos", "ref_sin", "ref_v", "ref_omega")
+"""Appended to each agent's observation, in this order: the reference position in the robot
+frame (x forward, y left) [m], cos and sin of (theta_w - theta) [-], and the reference speeds
+v_w [m/s] and omega_w [rad/s]."""
+
+
+@dataclasses.dataclass(frozen=True)
+class TrackingWeights:
+    """The tracking penalty added to each agent's reward in the ``track`` task (per step)."""
+
+    position: float = 2.0
+    """Per metre of the robot's distance to its reference position [1/m]."""
+    heading: float = 0.2
+    """Per radian of |wrap(theta_w - theta)| [1/rad]."""
+
+    def __post_init__(self) -> None:
+        for field in dataclasses.fields(self):
+            value = getattr(self, field.name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
+                raise ValueError(f"TrackingWeights.{field.name} must be finite and >= 0, got {value!r}")
+
+
+class ReferenceGenerator:
+    """The paper's planner as a reference source, one per env.
+
+    Args:
+        env: a ``transport_v0`` env (parallel or wrapped); only ``env.unwrapped.snapshot()`` is read.
+        params: the expert's settings (planner, state machine, and the SMC preset of
+            ``smc_action``).
+
+    Call ``update(snap)`` exactly once per env step (and once after reset): it advances the
+    state machine. While the expert would back off (planning failed), the rows are the back-off
+    motion (current pose, v = back-off speed) so a tracking controller backs off too.
+    """
+
+    def __init__(self, env, params: ExpertParams = ExpertParams()):
+        self.expert = ExpertPolicy(env, params)
+        self.rows: np.ndarray | None = None
+
+    @property
+    def transport_errors(self) -> list[np.ndarray]:
+        """Per transport step, the (3,) robot position errors to the reference [m]."""
+        return self.expert.transport_errors
+
+    @property
+    def reference_errors(self) -> list[np.ndarray]:
+        """Per step with a planner reference (approach and transport), the (3,) position errors [m]."""
+        return self.expert.reference_errors
+
+    @property
+    def phase(self) -> str:
+        return self.expert.phase
+
+    @property
+    def replans(self) -> int:
+        return self.expert.replans
+
+    def reset(self) -> None:
+        self.expert.reset()
+        self.rows = None
+
+    def update(self, snap) -> np.ndarray:
+        """This step's (3, 6) reference rows in robot order (see ``ExpertPolicy.reference``)."""
+        rows = self.expert.reference(snap)
+        if rows is None:
+            v, w = self.expert.backoff_command(snap)
+            poses = snap.robot_poses
+            dt = snap.control_dt
+            rows = np.column_stack([poses[:, 0] + v * dt * np.cos(poses[:, 2]), poses[:, 1] + v * dt * np.sin(poses[:, 2]),
+                                    poses[:, 2], v, w, np.zeros(3)])
+        self.rows = np.array(rows, dtype=float)
+        return self.rows
+
+    @staticmethod
+    def features(snap, rows: np.ndarray, bounds: np.ndarray) -> np.ndarray:
+        """(3, 6) float32 ``REFERENCE_FIELDS`` per robot, clipped to ``±bounds``."""
+        poses = snap.robot_poses
+        c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
+        dx, dy = rows[:, 0] - poses[:, 0], rows[:, 1] - poses[:, 1]
+        dth = rows[:, 2] - poses[:, 2]
+        out = np.column_stack([c * dx + s * dy, -s * dx + c * dy, np.cos(dth), np.sin(dth), rows[:, 3], rows[:, 4]])
+        return np.clip(out, -bounds, bounds).astype(np.float32)
+
+    @staticmethod
+    def errors(snap, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Per robot: position error [m] and |heading error| [rad] to ``rows``."""
+        poses = snap.robot_poses
+        position = np.hypot(rows[:, 0] - poses[:, 0], rows[:, 1] - poses[:, 1])
+        heading = np.abs([wrap_angle(a) for a in rows[:, 2] - poses[:, 2]])
+        return position, heading
+
+    def smc_action(self, snap) -> np.ndarray:
+        """The paper's controllers (kinematic SMC + adaptive ISMC in torque mode) on the current
+        rows: the expert's own action for this step, the ``track`` task's demonstrator."""
+        if self.rows is None:
+            raise RuntimeError("smc_action() before update()")
+        return self.expert.control(snap, self.rows)
+
+
+class TrackingParallelEnv(ParallelEnv):
+    """A ``transport_v0`` ParallelEnv with each robot's planner reference in its observation.
+
+    Observation: the base env's (71 entries by default) followed by ``REFERENCE_FIELDS`` (6):
+    bounds ±position_bound for the position, ±1 for cos/sin, ±velocity_bound and
+    ±angular_velocity_bound for v_w, omega_w (``ObservationParams``); clipped.
+
+    Reward per agent: the base team reward minus ``weights.position`` x its position error [m]
+    minus ``weights.heading`` x its heading error [rad], both to the reference of the new step.
+    ``infos[a]`` adds ``tracking_error_m`` and ``heading_error_rad`` (that agent's) and
+    ``phase`` (the planner's phase).
+
+    Actions, episode end, seeding: those of the base env (the planner is deterministic).
+    """
+
+    metadata = {"name": "transport_track_v0", "render_modes": ["human", "rgb_array"], "is_parallelizable": True,
+                "render_fps": 10}
+
+    def __init__(self, env, weights: TrackingWeights = TrackingWeights(), expert: ExpertParams = ExpertParams()):
+        if not isinstance(weights, TrackingWeights):
+            raise TypeError(f"weights must be a TrackingWeights, got {type(weights).__name__}")
+        self.env = env
+        self.weights = weights
+        base = env.unwrapped
+        self.possible_agents = list(env.possible_agents)
+        self.agents: list[str] = []
+        self.render_mode = env.render_mode
+        p = base.obs_params
+        self._bounds = np.array([p.position_bound, p.position_bound, 1.0, 1.0, p.velocity_bound, p.angular_velocity_bound],
+                                dtype=np.float32)
+        low = np.concatenate([base.observation_layout.low, -self._bounds]).astype(np.float32)
+        high = np.concatenate([base.observation_layout.high, self._bounds]).astype(np.float32)
+        self._obs_space = spaces.Box(low, high, dtype=np.float32)
+        self.generator = ReferenceGenerator(env, expert)
+
+    @property
+    def unwrapped(self):
+        return self.env.unwrapped
+
+    def observation_space(self, agent: str) -> spaces.Box:
+        return self._obs_space
+
+    def action_space(self, agent: str) -> spaces.Box:
+        return self.env.action_space(agent)
+
+    def _augment(self, obs: dict) -> tuple[dict, np.ndarray, np.ndarray]:
+        snap = self.env.unwrapped.snapshot()
+        rows = self.generator.update(snap)
+        feats = self.generator.features(snap, rows, self._bounds)
+        position, heading = self.generator.errors(snap, rows)
+        out = {a: np.concatenate([obs[a], feats[i]]) for i, a in enumerate(self.possible_agents) if a in obs}
+        return out, position, heading
+
+    def reset(self, seed: int | None = None, options: dict | None = None):
+        obs, infos = self.env.reset(seed=seed, options=options)
+        self.generator.reset()
+        self.agents = list(self.env.agents)
+        obs, position, heading = self._augment(obs)
+        for i, a in enumerate(self.possible_agents):
+            infos[a].update(tracking_error_m=float(position[i]), heading_error_rad=float(heading[i]),
+                            phase=self.generator.phase)
+        return obs, infos
+
+    def step(self, actions):
+        obs, rewards, terminations, truncations, infos = self.env.step(actions)
+        self.agents = list(self.env.agents)
+        obs, position, heading = self._augment(obs)
+        w = self.weights
+        for i, a in enumerate(self.possible_agents):
+            if a in rewards:
+                rewards[a] = float(rewards[a] - w.position * position[i] - w.heading * heading[i])
+                infos[a].update(tracking_error_m=float(position[i]), heading_error_rad=float(heading[i]),
+                                phase=self.generator.phase)
+        return obs, rewards, terminations, truncations, infos
+
+    def state(self) -> np.ndarray:
+        return self.env.state()
+
+    def render(self):
+        return self.env.render()
+
+    def close(self) -> None:
+        self.env.close()

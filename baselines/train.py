@@ -1,0 +1,505 @@
+"""Train a Stable-Baselines3 agent on ``transport_v0``.
+
+    python -m baselines.train --algo ppo|sac|td3|bc|bc_ppo --task transport|track \\
+        --scenario NAME|PATH --timesteps N --seed S --out DIR [--wrapper central|shared] \\
+        [--action-mode torque|velocity] [--hyperparams FILE] [--demos FILE] [--no-progress]
+    python -m baselines.train --resume DIR
+
+What ``--timesteps`` counts: env steps of RL training for ppo, sac, td3 (on the centralized
+wrapper one step moves all three robots; on the shared one it is one robot-step, i.e. a third
+of a game step); for ``bc`` the expert steps recorded as demonstrations; for ``bc_ppo`` the PPO
+fine-tuning steps (its demonstrations are ``demo_steps`` of the hyperparameters).
+
+Hyperparameters come from ``baselines/hyperparams/<algo>.yml``, keyed by task (rl-baselines3-zoo
+style; ``--hyperparams`` names another file of the same form). Each task's entry holds
+``n_envs``, ``eval_freq`` and ``checkpoint_freq`` (in timesteps), ``eval_episodes``, ``model``
+(the SB3 constructor's keyword arguments), ``bc`` (``bc.BCParams`` fields) and
+``demo_steps``/``demo_noise`` for the cloning algorithms, and ``shared`` (overrides for
+``--wrapper shared``). Unknown keys are errors.
+
+Written to DIR:
+
+* ``config.yml`` (the resolved configuration: everything needed to resume or load the model)
+  and ``command.txt``;
+* ``final_model.zip``; ``best_model.zip`` and ``eval/evaluations.npz`` (SB3's EvalCallback on
+  a separate eval env, reseeded before every evaluation so evaluations are comparable);
+* ``checkpoints/rl_model_<N>_steps.zip`` (and ``..._replay_buffer.pkl`` for SAC/TD3), each
+  written atomically (to a temporary name, then renamed);
+* ``monitor/*.monitor.csv`` (SB3 Monitor files, one set per training session) and
+  ``logs/session_<k>/`` (SB3's progress.csv and TensorBoard events);
+* ``demos.npz`` and ``bc.json`` (losses) for bc and bc_ppo;
+* ``training.json``: timesteps, wall time, SB3 fps (env steps per second of learning, over all
+  sessions), per-session figures.
+
+Seeds: ``--seed S`` seeds SB3 (torch, numpy, random: ``set_random_seed``); training game g is
+reset first with ``1_000_000 + 1000 S + g``, the eval env with ``2_000_000 + 1000 S``, and
+demonstration episode k with ``3_000_000 + 1000 S + k``, so training never starts from the
+scenarios ``experiments.evaluate`` uses (seeds below 1,000,000).
+
+``--resume DIR`` reads DIR/config.yml and continues from the newest checkpoint (the timestep
+count carries on); a finished run is left as it is. Bad arguments print one line and exit 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import dataclasses
+import json
+import math
+import os
+import pathlib
+import re
+import shlex
+import sys
+import time
+
+import numpy as np
+import yaml
+
+from envs.transport.scenario import BUILTIN_NAMES
+
+from .tasks import TASKS
+
+ALGOS = ("ppo", "sac", "td3", "bc", "bc_ppo")
+WRAPPERS = ("central", "shared")
+OFF_POLICY = ("sac", "td3")
+HYPERPARAMS_DIR = pathlib.Path(__file__).resolve().parent / "hyperparams"
+TRAIN_SEED, EVAL_SEED, DEMO_SEED = 1_000_000, 2_000_000, 3_000_000
+SEED_STRIDE = 1000
+ENTRY_KEYS = {"n_envs", "eval_freq", "eval_episodes", "checkpoint_freq", "model", "bc", "demo_steps", "demo_noise",
+              "action_noise_std", "shared"}
+_CHECKPOINT = re.compile(r"rl_model_(\d+)_steps\.zip$")
+
+
+class ConfigError(ValueError):
+    """A bad command-line argument or hyperparameter file."""
+
+
+def sb3_class(algo: str):
+    """The SB3 algorithm class that holds a model of ``algo`` (bc and bc_ppo are PPO models)."""
+    from stable_baselines3 import PPO, SAC, TD3
+
+    return {"ppo": PPO, "bc": PPO, "bc_ppo": PPO, "sac": SAC, "td3": TD3}[algo]
+
+
+def load_hyperparams(algo: str, task: str, wrapper: str, path: os.PathLike | None = None) -> dict:
+    """The resolved hyperparameters of ``algo`` for ``task`` and ``wrapper`` (see the module
+    docstring); raises ``ConfigError`` naming a missing task or an unknown key."""
+    path = pathlib.Path(path) if path is not None else HYPERPARAMS_DIR / f"{algo}.yml"
+    try:
+        table = yaml.safe_load(path.read_text())
+    except OSError as exc:
+        raise ConfigError(f"hyperparameter file {str(path)!r}: {exc.strerror}") from None
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"hyperparameter file {str(path)!r} is not valid YAML: {str(exc).splitlines()[0]}") from None
+    if not isinstance(table, dict) or task not in table:
+        raise ConfigError(f"hyperparameter file {str(path)!r} has no entry for task {task!r}")
+    entry = copy.deepcopy(table[task])
+    if not isinstance(entry, dict):
+        raise ConfigError(f"{path}: entry {task!r} must be a mapping")
+    unknown = set(entry) - ENTRY_KEYS
+    if unknown:
+        raise ConfigError(f"{path}: unknown key {sorted(unknown)[0]!r} in {task!r} (allowed: {', '.join(sorted(ENTRY_KEYS))})")
+    shared = entry.pop("shared", None) or {}
+    if wrapper == "shared":
+        unknown = set(shared) - ENTRY_KEYS
+        if unknown:
+            raise ConfigError(f"{path}: unknown key {sorted(unknown)[0]!r} in {task}.shared")
+        for key, value in shared.items():
+            if isinstance(value, dict) and isinstance(entry.get(key), dict):
+                entry[key] = {**entry[key], **value}
+            else:
+                entry[key] = value
+    entry.setdefault("model", {})
+    entry.setdefault("n_envs", 1)
+    entry.setdefault("eval_episodes", 2)
+    for key in ("n_envs", "eval_freq", "eval_episodes", "checkpoint_freq"):
+        value = entry.get(key)
+        if key in entry and not (isinstance(value, int) and not isinstance(value, bool) and value >= 1):
+            raise ConfigError(f"{path}: {task}.{key} must be an integer >= 1, got {value!r}")
+    if not isinstance(entry["model"], dict):
+        raise ConfigError(f"{path}: {task}.model must be a mapping of SB3 constructor arguments")
+    import inspect
+
+    accepted = set(inspect.signature(sb3_class(algo).__init__).parameters) - {"self", "env", "seed", "verbose", "device"}
+    unknown = set(entry["model"]) - accepted
+    if unknown:
+        raise ConfigError(f"{path}: unknown key {sorted(unknown)[0]!r} in {task}.model (not an argument of "
+                          f"{sb3_class(algo).__name__})")
+    if algo in ("bc", "bc_ppo"):
+        from .bc import BCParams
+
+        try:
+            BCParams(**entry.get("bc", {}))
+        except (TypeError, ValueError) as exc:
+            raise ConfigError(f"{path}: {task}.bc: {exc}") from None
+    return entry
+
+
+def check_choices(algo: str, task: str, wrapper: str) -> None:
+    """``ConfigError`` naming the first of algo, task, wrapper that is not a known choice."""
+    for flag, value, choices in (("--algo", algo, ALGOS), ("--task", task, TASKS), ("--wrapper", wrapper, WRAPPERS)):
+        if value not in choices:
+            raise ConfigError(f"{flag} must be one of {', '.join(choices)}, got {value!r}")
+
+
+@dataclasses.dataclass(frozen=True)
+class TrainConfig:
+    """One training run (written to DIR/config.yml)."""
+
+    algo: str
+    task: str
+    scenario: str
+    timesteps: int
+    seed: int
+    wrapper: str = "central"
+    action_mode: str = "torque"
+    hyperparams: dict = dataclasses.field(default_factory=dict)
+    demos: str | None = None
+    """An existing demonstration dataset for bc/bc_ppo (else one is collected)."""
+
+    def __post_init__(self) -> None:
+        check_choices(self.algo, self.task, self.wrapper)
+        if self.algo in OFF_POLICY and self.wrapper != "central":
+            raise ConfigError(f"--algo {self.algo} runs on the centralized wrapper only (--wrapper central)")
+        if self.action_mode not in ("torque", "velocity"):
+            raise ConfigError(f"--action-mode must be torque or velocity, got {self.action_mode!r}")
+        if isinstance(self.timesteps, bool) or not (isinstance(self.timesteps, int) and self.timesteps >= 1):
+            raise ConfigError(f"--timesteps must be an integer >= 1, got {self.timesteps!r}")
+        if isinstance(self.seed, bool) or not (isinstance(self.seed, int) and 0 <= self.seed < SEED_STRIDE):
+            raise ConfigError(f"--seed must be an integer in [0, {SEED_STRIDE}), got {self.seed!r}")
+        if self.scenario not in BUILTIN_NAMES and not pathlib.Path(self.scenario).is_file():
+            raise ConfigError(f"--scenario {self.scenario!r} is neither a built-in ({', '.join(BUILTIN_NAMES)}) nor a file")
+        if self.demos is not None and self.algo not in ("bc", "bc_ppo"):
+            raise ConfigError(f"--demos is for bc and bc_ppo, not {self.algo}")
+
+    def env_kwargs(self) -> dict:
+        return {"scenario": self.scenario, "action_mode": self.action_mode}
+
+    def to_dict(self) -> dict:
+        return dataclasses.asdict(self)
+
+
+# ---------------------------------------------------------------------- envs
+def make_vec_env(cfg: TrainConfig, n: int, seed: int, monitor: pathlib.Path | None):
+    """The training or evaluation VecEnv of ``cfg``'s wrapper: ``n`` Monitor-wrapped
+    ``CentralTransportEnv`` copies (DummyVecEnv), or a VecMonitor over ``SharedVecEnv(n)``.
+    Seeded with ``seed`` (game g with ``seed + g``)."""
+    from stable_baselines3.common.monitor import Monitor
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecMonitor
+
+    if cfg.wrapper == "central":
+        from .centralized import CentralTransportEnv
+
+        def factory(i):
+            return lambda: Monitor(CentralTransportEnv(task=cfg.task, **cfg.env_kwargs()),
+                                   filename=None if monitor is None else str(monitor.with_name(f"{monitor.name}_{i}")),
+                                   info_keywords=("is_success",))
+
+        venv = DummyVecEnv([factory(i) for i in range(n)])
+    else:
+        from .shared import SharedVecEnv
+
+        venv = VecMonitor(SharedVecEnv(n, task=cfg.task, **cfg.env_kwargs()),
+                          filename=None if monitor is None else str(monitor), info_keywords=("is_success",))
+    venv.seed(seed)
+    return venv
+
+
+# ---------------------------------------------------------------------- callbacks
+def _atomic_save(save, path: pathlib.Path) -> None:
+    """``save(tmp)`` then rename to ``path``: a killed save leaves no file under ``path``."""
+    tmp = path.with_name(path.name + ".tmp")
+    save(tmp)
+    os.replace(tmp, path)
+
+
+def _callbacks(cfg: TrainConfig, hp: dict, out: pathlib.Path, eval_env, session: dict):
+    from stable_baselines3.common.callbacks import BaseCallback, EvalCallback
+
+    class SeededEvalCallback(EvalCallback):
+        """EvalCallback whose eval env is reseeded before every evaluation (the same episodes
+        each time, so evaluations compare across timesteps)."""
+
+        def _on_step(self) -> bool:
+            if self.eval_freq > 0 and self.n_calls % self.eval_freq == 0:
+                self.eval_env.seed(EVAL_SEED + SEED_STRIDE * cfg.seed)
+            return super()._on_step()
+
+    class AtomicCheckpoint(BaseCallback):
+        """Every ``freq`` timesteps: the replay buffer (off-policy), then the model, each
+        atomically; then ``training_state.json`` (wall time so far)."""
+
+        def __init__(self, freq: int):
+            super().__init__()
+            self.freq = freq
+            self.last = None
+
+        def _on_training_start(self) -> None:
+            self.last = self.num_timesteps
+
+        def _on_step(self) -> bool:
+            if self.num_timesteps - self.last >= self.freq:
+                self.last = self.num_timesteps
+                folder = out / "checkpoints"
+                folder.mkdir(exist_ok=True)
+                n = self.num_timesteps
+                if hasattr(self.model, "replay_buffer") and self.model.replay_buffer is not None:
+                    _atomic_save(self.model.save_replay_buffer, folder / f"rl_model_{n}_steps_replay_buffer.pkl")
+                _atomic_save(self.model.save, folder / f"rl_model_{n}_steps.zip")
+                state = {"timesteps": n, "wall_time_s": session["prior_wall_s"] + time.perf_counter() - session["start"]}
+                _write_json(folder / f"rl_model_{n}_steps.json", state)
+            return True
+
+    n_envs = hp["n_envs"] * (3 if cfg.wrapper == "shared" else 1)  # VecEnv rows per training step
+    callbacks = []
+    if hp.get("checkpoint_freq"):
+        callbacks.append(AtomicCheckpoint(hp["checkpoint_freq"]))
+    if hp.get("eval_freq"):
+        eval_cb = SeededEvalCallback(eval_env, n_eval_episodes=hp["eval_episodes"] * (3 if cfg.wrapper == "shared" else 1),
+                                     eval_freq=max(hp["eval_freq"] // n_envs, 1), log_path=str(out / "eval"),
+                                     best_model_save_path=str(out), deterministic=True, verbose=0)
+        _restore_evaluations(eval_cb, out / "eval" / "evaluations.npz", session["start_timesteps"])
+        callbacks.append(eval_cb)
+    return callbacks
+
+
+def _restore_evaluations(cb, path: pathlib.Path, upto: int) -> None:
+    """On resume, reload the evaluations up to the checkpoint (later ones were made by the
+    killed session past the checkpoint and are dropped) and the best mean reward."""
+    if upto == 0 or not path.is_file():
+        return
+    try:
+        with np.load(path) as f:
+            keep = np.asarray(f["timesteps"]) <= upto
+            cb.evaluations_timesteps = [int(t) for t in np.asarray(f["timesteps"])[keep]]
+            cb.evaluations_results = [list(r) for r in np.asarray(f["results"])[keep]]
+            cb.evaluations_length = [list(r) for r in np.asarray(f["ep_lengths"])[keep]]
+            if "successes" in f.files:
+                cb.evaluations_successes = [list(r) for r in np.asarray(f["successes"])[keep]]
+    except (OSError, ValueError, KeyError):
+        return  # a torn file: start the record afresh
+    if cb.evaluations_results:
+        cb.best_mean_reward = float(max(np.mean(r) for r in cb.evaluations_results))
+
+
+# ---------------------------------------------------------------------- files
+def _write_json(path: pathlib.Path, data: dict) -> None:
+    _atomic_save(lambda p: pathlib.Path(p).write_text(json.dumps(data, indent=2, allow_nan=False)), path)
+
+
+def latest_checkpoint(out: pathlib.Path) -> tuple[int, pathlib.Path] | None:
+    """The newest complete checkpoint in DIR/checkpoints: (timesteps, path), or None."""
+    found = []
+    for path in (out / "checkpoints").glob("rl_model_*_steps.zip"):
+        m = _CHECKPOINT.search(path.name)
+        if m:
+            found.append((int(m.group(1)), path))
+    return max(found) if found else None
+
+
+def read_config(out: pathlib.Path) -> TrainConfig:
+    """The ``TrainConfig`` saved in DIR/config.yml."""
+    path = out / "config.yml"
+    if not path.is_file():
+        raise ConfigError(f"{str(out)!r} has no config.yml: not a training folder")
+    data = yaml.safe_load(path.read_text())
+    try:
+        return TrainConfig(**data)
+    except TypeError as exc:
+        raise ConfigError(f"{path}: {exc}") from None
+
+
+# ---------------------------------------------------------------------- training
+def _new_model(cfg: TrainConfig, hp: dict, env, out: pathlib.Path):
+    kwargs = copy.deepcopy(hp["model"])  # SB3 writes into policy_kwargs (SAC/TD3 add use_sde)
+    policy = kwargs.pop("policy", "MlpPolicy")
+    if hp.get("action_noise_std"):
+        from stable_baselines3.common.noise import NormalActionNoise
+
+        n = env.action_space.shape[0]
+        kwargs["action_noise"] = NormalActionNoise(np.zeros(n), float(hp["action_noise_std"]) * np.ones(n))
+    try:
+        return sb3_class(cfg.algo)(policy, env, seed=cfg.seed, verbose=0, device="cpu", **kwargs)
+    except TypeError as exc:
+        raise ConfigError(f"hyperparameters of {cfg.algo}/{cfg.task}: {exc}") from None
+
+
+def _clone(cfg: TrainConfig, hp: dict, env, out: pathlib.Path, progress_bar: bool):
+    """Demonstrations (collected or loaded) and a BC-trained PPO model."""
+    from .bc import BCParams, behaviour_clone, collect_demonstrations, load_demonstrations, save_demonstrations
+    from .tasks import make_parallel
+
+    demo_path = out / "demos.npz"
+    tic = time.perf_counter()
+    if cfg.demos is not None:
+        data = load_demonstrations(cfg.demos)
+        collect_s = 0.0
+    elif demo_path.is_file():
+        data = load_demonstrations(demo_path)  # a resumed run: the finished collection is kept
+        collect_s = 0.0
+    else:
+        steps = cfg.timesteps if cfg.algo == "bc" else int(hp.get("demo_steps", 20000))
+        data = collect_demonstrations(lambda: make_parallel(cfg.task, **cfg.env_kwargs()), steps,
+                                      DEMO_SEED + SEED_STRIDE * cfg.seed, float(hp.get("demo_noise", 0.0)))
+        save_demonstrations(data, demo_path)
+        collect_s = time.perf_counter() - tic
+    model = _new_model(cfg, hp, env, out)
+    tic = time.perf_counter()
+    history = behaviour_clone(model.policy, data, cfg.wrapper, BCParams(**hp.get("bc", {})), seed=cfg.seed)
+    history.update(demo_steps=int(len(data["observations"])), demo_episodes=int(len(data["episode_seeds"])),
+                   demo_success_rate=float(np.mean(data["episode_success"])), collect_s=collect_s,
+                   fit_s=time.perf_counter() - tic)
+    # JSON has no NaN: the losses of a missing validation split (a single episode) become null
+    nan_to_none = lambda v: None if isinstance(v, float) and math.isnan(v) else v
+    history = {k: [nan_to_none(x) for x in v] if isinstance(v, list) else nan_to_none(v) for k, v in history.items()}
+    _write_json(out / "bc.json", history)
+    return model, history
+
+
+def train(cfg: TrainConfig, out: os.PathLike, progress_bar: bool = True, resume: bool = False,
+          command: str | None = None) -> dict:
+    """Run (or, with ``resume``, continue) the training of ``cfg`` into ``out``; returns the
+    ``training.json`` dict. See the module docstring for what is written."""
+    import torch
+    from stable_baselines3.common.logger import configure
+
+    out = pathlib.Path(out)
+    hp = cfg.hyperparams
+    if (out / "training.json").is_file() and (out / "final_model.zip").is_file():
+        return json.loads((out / "training.json").read_text())  # finished: nothing to do
+    out.mkdir(parents=True, exist_ok=True)
+    if not resume:
+        _atomic_save(lambda p: pathlib.Path(p).write_text(yaml.safe_dump(cfg.to_dict(), sort_keys=False)), out / "config.yml")
+        if command:
+            (out / "command.txt").write_text(command + "\n")
+    torch.set_num_threads(1)
+    sessions = [s for s in (out / "logs").glob("session_*")] if (out / "logs").is_dir() else []
+    k = len(sessions)
+    found = latest_checkpoint(out) if resume else None
+    start_timesteps = found[0] if found else 0
+    prior_wall = 0.0
+    if found:
+        state_file = found[1].with_suffix(".json")
+        if state_file.is_file():
+            prior_wall = float(json.loads(state_file.read_text())["wall_time_s"])
+    session = {"start": time.perf_counter(), "prior_wall_s": prior_wall, "start_timesteps": start_timesteps}
+    env = make_vec_env(cfg, hp["n_envs"], TRAIN_SEED + SEED_STRIDE * cfg.seed, out / "monitor" / f"train_s{k}")
+    (out / "monitor").mkdir(exist_ok=True)
+    bc_history = None
+    if found:
+        model = sb3_class(cfg.algo).load(found[1], env=env, device="cpu")
+        buffer = found[1].with_name(found[1].stem + "_replay_buffer.pkl")
+        if cfg.algo in OFF_POLICY and buffer.is_file():
+            model.load_replay_buffer(buffer)
+        model.set_env(env)
+        env.seed(TRAIN_SEED + SEED_STRIDE * cfg.seed + 100 * k)  # fresh episodes, not a replay of session 0
+    elif cfg.algo in ("bc", "bc_ppo"):
+        model, bc_history = _clone(cfg, hp, env, out, progress_bar)
+        if cfg.algo == "bc":
+            model.save(out / "bc_model.zip")
+    else:
+        model = _new_model(cfg, hp, env, out)
+    model.set_logger(configure(str(out / "logs" / f"session_{k}"), ["csv", "tensorboard"]))
+    rl_steps = 0 if cfg.algo == "bc" else cfg.timesteps
+    learn_s = 0.0
+    if rl_steps > model.num_timesteps:
+        eval_env = make_vec_env(cfg, 1, EVAL_SEED + SEED_STRIDE * cfg.seed, out / "monitor" / f"eval_s{k}")
+        callbacks = _callbacks(cfg, hp, out, eval_env, session)
+        tic = time.perf_counter()
+        before = model.num_timesteps
+        model.learn(total_timesteps=rl_steps - model.num_timesteps, callback=callbacks, progress_bar=progress_bar,
+                    reset_num_timesteps=not found, tb_log_name="tb")
+        learn_s = time.perf_counter() - tic
+        learned = model.num_timesteps - before
+        eval_env.close()
+    else:
+        learned = 0
+    _atomic_save(model.save, out / "final_model.zip")
+    if not (out / "best_model.zip").is_file():
+        _atomic_save(model.save, out / "best_model.zip")  # no evaluation ran: the final model
+    env.close()
+    model.logger.close()  # SB3 leaves progress.csv and the TensorBoard writer open otherwise
+    previous = json.loads((out / "training_sessions.json").read_text()) if (out / "training_sessions.json").is_file() else []
+    previous.append({"session": k, "start_timesteps": start_timesteps, "end_timesteps": int(model.num_timesteps),
+                     "learn_s": learn_s, "fps": learned / learn_s if learn_s > 0 else None})
+    _write_json(out / "training_sessions.json", previous)
+    wall = prior_wall + time.perf_counter() - session["start"]
+    bc = bc_history if bc_history is not None else (json.loads((out / "bc.json").read_text()) if (out / "bc.json").is_file() else None)
+    bc_steps = bc["demo_steps"] if bc is not None else 0
+    rl_total = sum(s["end_timesteps"] - s["start_timesteps"] for s in previous)
+    rl_time = sum(s["learn_s"] for s in previous)
+    result = {"algo": cfg.algo, "task": cfg.task, "wrapper": cfg.wrapper, "scenario": cfg.scenario,
+              "action_mode": cfg.action_mode, "seed": cfg.seed,
+              # bc's budget is its demonstration steps; the others' the RL steps
+              "timesteps": int(bc_steps) if cfg.algo == "bc" else int(model.num_timesteps),
+              "wall_time_s": wall, "fps": rl_total / rl_time if rl_time > 0 else None, "sessions": previous,
+              "resumed": bool(found)}
+    if bc is not None:
+        result["bc"] = {k: bc[k] for k in ("initial_val_loss", "demo_steps", "demo_episodes", "demo_success_rate",
+                                         "collect_s", "fit_s")}
+        result["bc"]["final_val_loss"] = bc["val_loss"][-1] if bc["val_loss"] else None
+    _write_json(out / "training.json", result)
+    return result
+
+
+# ---------------------------------------------------------------------- command line
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        raise ConfigError(message)
+
+
+def main(argv=None) -> int:
+    parser = _Parser(description="Train an SB3 agent on transport_v0 (see the module docstring).")
+    parser.add_argument("--algo", help=f"one of {', '.join(ALGOS)}")
+    parser.add_argument("--task", default="transport", help=f"one of {', '.join(TASKS)}")
+    parser.add_argument("--scenario", default="paper_convex", help="built-in name or scenario YAML path")
+    parser.add_argument("--timesteps", type=int, help="training budget (see the module docstring)")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--out", type=pathlib.Path, help="output folder")
+    parser.add_argument("--wrapper", default="central", help="central (joint action) or shared (one policy per robot)")
+    parser.add_argument("--action-mode", default="torque")
+    parser.add_argument("--hyperparams", type=pathlib.Path, default=None, help="hyperparameter YAML (default: the built-in)")
+    parser.add_argument("--demos", default=None, help="an existing demonstration dataset (bc, bc_ppo)")
+    parser.add_argument("--resume", type=pathlib.Path, default=None, help="continue the run in this folder")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    raw = sys.argv[1:] if argv is None else list(argv)
+    import warnings
+
+    warnings.filterwarnings("ignore", message="rich is experimental/alpha")  # tqdm's notice on SB3's progress bar
+    try:
+        args = parser.parse_args(raw)
+        if args.resume is not None:
+            given = [a for a in raw if a.startswith("--") and a.split("=")[0] not in ("--resume", "--no-progress")]
+            if given:
+                raise ConfigError(f"--resume takes no other options (got {given[0]}): the run's config.yml says it all")
+            cfg, out, resume = read_config(args.resume), args.resume, True
+        else:
+            missing = [name for name in ("algo", "timesteps", "out") if getattr(args, name) is None]
+            if missing:
+                raise ConfigError(f"--{missing[0]} is required")
+            if args.out.exists() and not args.out.is_dir():
+                raise ConfigError(f"--out {str(args.out)!r} is a file")
+            if (args.out / "config.yml").is_file():
+                raise ConfigError(f"--out {str(args.out)!r} already holds a run: use --resume {args.out} or another folder")
+            if args.demos is not None and not pathlib.Path(args.demos).is_file():
+                raise ConfigError(f"--demos {args.demos!r} is not a file")
+            check_choices(args.algo, args.task, args.wrapper)  # before the hyperparameter file is read
+            hp = load_hyperparams(args.algo, args.task, args.wrapper, args.hyperparams)
+            cfg = TrainConfig(args.algo, args.task, args.scenario, args.timesteps, args.seed, args.wrapper,
+                              args.action_mode, hp, None if args.demos is None else str(pathlib.Path(args.demos).resolve()))
+            out, resume = args.out, False
+        command = "python -m baselines.train " + shlex.join(raw)
+        result = train(cfg, out, progress_bar=not args.no_progress, resume=resume, command=command)
+    except ConfigError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    fps = f"{result['fps']:.0f}" if result.get("fps") else "-"
+    print(f"{cfg.algo}/{cfg.task}/{cfg.wrapper} on {cfg.scenario}: {result['timesteps']} timesteps in "
+          f"{result['wall_time_s']:.1f} s (SB3 fps {fps}); models in {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

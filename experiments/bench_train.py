@@ -1,0 +1,66 @@
+"""SB3 training throughput per wrapper and task: env steps per second of ``model.learn``.
+
+    python -m experiments.bench_train [--steps 20000] [--scenario paper_convex] [--out FILE]
+
+Each case trains from scratch with the built-in hyperparameters (``baselines/hyperparams``)
+minus evaluations and checkpoints, on one thread (``torch.set_num_threads(1)``), and prints
+timesteps / seconds of ``learn`` (what SB3 logs as ``time/fps``). A timestep is a team step on
+the centralized wrapper and a robot step on the shared one, so the table also gives game steps
+per second (a third of the shared figure). Run it on an idle machine: the figures are wall-clock.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import pathlib
+import sys
+import tempfile
+import time
+
+CASES = (("ppo", "central", "transport"), ("ppo", "shared", "transport"), ("ppo", "central", "track"),
+         ("ppo", "shared", "track"), ("sac", "central", "transport"), ("td3", "central", "transport"))
+
+
+def measure(algo: str, wrapper: str, task: str, steps: int, scenario: str) -> dict:
+    import torch
+
+    from baselines.train import TrainConfig, _new_model, load_hyperparams, make_vec_env
+
+    torch.set_num_threads(1)
+    hp = load_hyperparams(algo, task, wrapper)
+    cfg = TrainConfig(algo, task, scenario, steps, 0, wrapper, "torque", hp)
+    env = make_vec_env(cfg, hp["n_envs"], 0, None)
+    with tempfile.TemporaryDirectory() as tmp:
+        model = _new_model(cfg, hp, env, pathlib.Path(tmp))
+        tic = time.perf_counter()
+        model.learn(total_timesteps=steps)
+        seconds = time.perf_counter() - tic
+    env.close()
+    fps = model.num_timesteps / seconds
+    return {"algo": algo, "wrapper": wrapper, "task": task, "timesteps": int(model.num_timesteps), "seconds": seconds,
+            "fps": fps, "game_steps_per_s": fps / 3 if wrapper == "shared" else fps}
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--steps", type=int, default=20000)
+    parser.add_argument("--scenario", default="paper_convex")
+    parser.add_argument("--out", type=pathlib.Path, default=None, help="also write the rows as JSON")
+    args = parser.parse_args(argv)
+    if args.steps < 1:
+        parser.error("--steps must be >= 1")
+    rows = []
+    print(f"{'algo':<5} {'wrapper':<8} {'task':<10} {'timesteps':>9} {'s':>7} {'SB3 fps':>8} {'game steps/s':>12}")
+    for algo, wrapper, task in CASES:
+        r = measure(algo, wrapper, task, args.steps, args.scenario)
+        rows.append(r)
+        print(f"{algo:<5} {wrapper:<8} {task:<10} {r['timesteps']:>9} {r['seconds']:>7.1f} {r['fps']:>8.0f} "
+              f"{r['game_steps_per_s']:>12.0f}", flush=True)
+    if args.out is not None:
+        args.out.write_text(json.dumps(rows, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,518 @@
+"""Run an experiment config: train the learned policies, evaluate everything on the same seeds,
+and write the results, a report and plots.
+
+    python -m experiments.run experiments/configs/quick.yaml [--out DIR] [--resume] [--jobs N]
+
+## The config (YAML; paths in it are relative to the config file's folder)
+
+```yaml
+name: quick                      # the run folder's prefix (letters, digits, - and _)
+action_mode: torque              # torque (default) or velocity, for every policy
+scenarios:                       # built-in names, scenario YAML paths, or random with seeds
+  - paper_convex
+  - {name: random, seeds: [0, 5]}  # evaluation episodes on random scenarios 0..4 (stop excluded)
+tasks: [transport, track]        # the benchmark tasks (baselines.tasks.TASKS)
+policies:
+  - expert                       # the paper's method (the SMC on the planner's references)
+  - random
+  - {name: ppo, timesteps: 20000}                    # learned: name, timesteps required
+  - {name: ppo, wrapper: shared, label: ppo_shared, timesteps: 20000, tasks: [transport],
+     hyperparams: my_ppo.yml}
+training_seeds: [0, 1]           # one model per learned policy x task x scenario x seed
+evaluation: {episodes: 3, seed: 0}   # per fixed scenario: episodes with reset seeds seed, seed+1, ...
+```
+
+Everything is validated before any work starts; an error names the bad key (exit code 2).
+Learned policies are trained on the scenario they are evaluated on (``random``: on random
+scenarios from the training seeds, which never overlap evaluation seeds; see
+``baselines.train``). The expert and random policy do not learn and have no task: they are
+evaluated once per scenario, and their row is repeated for every task.
+
+## The run folder (default ``runs/<name>-<YYYYmmdd-HHMMSS>/``)
+
+* ``config.yml`` (the resolved config) and ``command.txt``;
+* ``models/<unit>/``: each trained model with ``baselines.train``'s own outputs;
+* ``evals/<unit>.json`` (the ``experiments.evaluate`` results) and ``evals/<unit>.traj.npz``
+  (the first episode's trajectory: ``run_episode(trajectory=...)``);
+* ``episodes.csv``: one line per evaluated episode;
+* ``summary.json``: one row per (scenario, task, policy), see ``experiments.summary``;
+* ``REPORT.md`` and ``plots/*.png`` (``experiments.report``);
+* ``timing.json``: per session (the first run, each resume) the units' wall time [s], when it
+  finished, and ``--jobs``.
+
+Units run in order (training before its evaluation); ``--jobs N`` runs up to N at once in
+worker processes. Every result file is written atomically (to a temporary name, then renamed),
+so a killed run never leaves a half file. ``--resume`` (with ``--out DIR``, or alone to take the
+newest ``runs/<name>-*``) skips finished units, continues interrupted training from its last
+checkpoint, and rewrites the summary and report.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import dataclasses
+import io
+import json
+import os
+import pathlib
+import re
+import shlex
+import sys
+import time
+
+import numpy as np
+import yaml
+
+from envs.transport.scenario import BUILTIN_NAMES
+
+TOP_KEYS = {"name", "description", "action_mode", "scenarios", "tasks", "policies", "training_seeds", "evaluation"}
+POLICY_KEYS = {"name", "label", "wrapper", "timesteps", "hyperparams", "tasks"}
+FIXED_POLICIES = ("expert", "random")
+_NAME = re.compile(r"^[A-Za-z0-9_-]+$")
+
+
+class ConfigError(ValueError):
+    """A bad experiment config (the message names the key)."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Scenario:
+    """One evaluation scenario: its env spec, file label, and evaluation seeds."""
+
+    spec: str
+    """Built-in name or absolute YAML path."""
+    label: str
+    seeds: tuple[int, ...]
+
+
+@dataclasses.dataclass(frozen=True)
+class PolicySpec:
+    name: str
+    label: str
+    wrapper: str = "central"
+    timesteps: int | None = None
+    hyperparams: str | None = None
+    tasks: tuple[str, ...] = ()
+
+
+@dataclasses.dataclass(frozen=True)
+class Unit:
+    """One piece of work: ``kind`` "train" or "eval"."""
+
+    kind: str
+    id: str
+    policy: PolicySpec
+    scenario: Scenario
+    task: str | None
+    seed: int | None
+    depends: str | None = None
+
+
+@dataclasses.dataclass(frozen=True)
+class Experiment:
+    name: str
+    action_mode: str
+    scenarios: tuple[Scenario, ...]
+    tasks: tuple[str, ...]
+    policies: tuple[PolicySpec, ...]
+    training_seeds: tuple[int, ...]
+    resolved: dict
+    """The config with defaults filled and paths made absolute (written to config.yml)."""
+
+    def units(self) -> list[Unit]:
+        """Training units first (policy, task, scenario, seed), then evaluations."""
+        train, evals = [], []
+        for sc in self.scenarios:
+            for p in self.policies:
+                if p.name in FIXED_POLICIES:
+                    evals.append(Unit("eval", f"{p.label}-{sc.label}", p, sc, None, None))
+                    continue
+                for task in p.tasks:
+                    for seed in self.training_seeds:
+                        uid = f"{p.label}-{task}-{sc.label}-s{seed}"
+                        train.append(Unit("train", uid, p, sc, task, seed))
+                        evals.append(Unit("eval", uid, p, sc, task, seed, depends=uid))
+        return train + evals
+
+
+def _fail(key: str, message: str):
+    raise ConfigError(f"config key {key!r}: {message}")
+
+
+def _int(value, key: str, low: int = 0, high: int | None = None) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or value < low or (high is not None and value >= high):
+        bound = f">= {low}" + (f" and < {high}" if high is not None else "")
+        _fail(key, f"must be an integer {bound}, got {value!r}")
+    return value
+
+
+def load_config(path: os.PathLike) -> Experiment:
+    """Read and validate an experiment config (see the module docstring)."""
+    from baselines.tasks import TASKS
+    from baselines.train import ALGOS, SEED_STRIDE, WRAPPERS, ConfigError as TrainConfigError, load_hyperparams
+
+    path = pathlib.Path(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except OSError as exc:
+        raise ConfigError(f"config {str(path)!r}: {exc.strerror}") from None
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"config {str(path)!r} is not valid YAML: {str(exc).splitlines()[0]}") from None
+    if not isinstance(data, dict):
+        raise ConfigError(f"config {str(path)!r} must be a mapping of keys")
+    unknown = set(data) - TOP_KEYS
+    if unknown:
+        _fail(sorted(unknown)[0], f"unknown key (allowed: {', '.join(sorted(TOP_KEYS))})")
+    for key in ("name", "scenarios", "policies"):
+        if key not in data:
+            _fail(key, "is required")
+    base = path.resolve().parent
+    name = data["name"]
+    if not (isinstance(name, str) and _NAME.match(name)):
+        _fail("name", f"must be letters, digits, - and _, got {name!r}")
+    action_mode = data.get("action_mode", "torque")
+    if action_mode not in ("torque", "velocity"):
+        _fail("action_mode", f"must be torque or velocity, got {action_mode!r}")
+    tasks = data.get("tasks", ["transport"])
+    if not (isinstance(tasks, list) and tasks and all(t in TASKS for t in tasks)) or len(set(tasks)) != len(tasks):
+        _fail("tasks", f"must be a non-empty list of distinct tasks from {TASKS}, got {tasks!r}")
+    evaluation = data.get("evaluation", {})
+    if not isinstance(evaluation, dict) or set(evaluation) - {"episodes", "seed"}:
+        _fail("evaluation", f"must be a mapping with keys episodes and seed, got {evaluation!r}")
+    episodes = _int(evaluation.get("episodes", 3), "evaluation.episodes", 1)
+    eval_seed = _int(evaluation.get("seed", 0), "evaluation.seed", 0)
+    seeds = data.get("training_seeds", [0])
+    if not (isinstance(seeds, list) and seeds) or len(set(map(str, seeds))) != len(seeds):
+        _fail("training_seeds", f"must be a non-empty list of distinct integers, got {seeds!r}")
+    seeds = tuple(_int(s, "training_seeds", 0, SEED_STRIDE) for s in seeds)
+
+    scenarios, labels = [], set()
+    if not (isinstance(data["scenarios"], list) and data["scenarios"]):
+        _fail("scenarios", "must be a non-empty list")
+    for i, entry in enumerate(data["scenarios"]):
+        key = f"scenarios[{i}]"
+        if isinstance(entry, dict):
+            if set(entry) - {"name", "seeds"} or "name" not in entry:
+                _fail(key, f"a mapping needs 'name' and may have 'seeds', got {entry!r}")
+            spec, seed_range = entry["name"], entry.get("seeds")
+        else:
+            spec, seed_range = entry, None
+        if not isinstance(spec, str):
+            _fail(key, f"must be a scenario name or path, got {spec!r}")
+        if spec in BUILTIN_NAMES:
+            label = spec
+        else:
+            file = (base / spec) if not pathlib.Path(spec).is_absolute() else pathlib.Path(spec)
+            if not file.is_file():
+                _fail(key, f"{spec!r} is neither a built-in ({', '.join(BUILTIN_NAMES)}) nor a file")
+            from envs.transport.scenario import load_scenario
+
+            try:
+                load_scenario(str(file))
+            except ValueError as exc:
+                _fail(key, f"invalid scenario {spec!r}: {str(exc).splitlines()[0]}")
+            spec, label = str(file), file.stem
+        if seed_range is not None:
+            if not (isinstance(seed_range, list) and len(seed_range) == 2):
+                _fail(f"{key}.seeds", f"must be [start, stop], got {seed_range!r}")
+            start = _int(seed_range[0], f"{key}.seeds", 0, SEED_STRIDE * SEED_STRIDE)
+            stop = _int(seed_range[1], f"{key}.seeds", start + 1, SEED_STRIDE * SEED_STRIDE)
+            ep_seeds = tuple(range(start, stop))
+        else:
+            ep_seeds = tuple(range(eval_seed, eval_seed + episodes))
+        if label in labels:
+            _fail(key, f"scenario {label!r} is listed twice")
+        labels.add(label)
+        scenarios.append(Scenario(spec, label, ep_seeds))
+
+    policies, plabels = [], set()
+    if not (isinstance(data["policies"], list) and data["policies"]):
+        _fail("policies", "must be a non-empty list")
+    for i, entry in enumerate(data["policies"]):
+        key = f"policies[{i}]"
+        entry = {"name": entry} if isinstance(entry, str) else entry
+        if not isinstance(entry, dict) or "name" not in entry:
+            _fail(key, f"must be a policy name or a mapping with 'name', got {entry!r}")
+        unknown = set(entry) - POLICY_KEYS
+        if unknown:
+            _fail(f"{key}.{sorted(unknown)[0]}", f"unknown key (allowed: {', '.join(sorted(POLICY_KEYS))})")
+        pname = entry["name"]
+        if pname not in FIXED_POLICIES + ALGOS:
+            _fail(f"{key}.name", f"must be one of {', '.join(FIXED_POLICIES + ALGOS)}, got {pname!r}")
+        wrapper = entry.get("wrapper", "central")
+        label = entry.get("label", pname if wrapper == "central" else f"{pname}_{wrapper}")
+        if not (isinstance(label, str) and _NAME.match(label)):
+            _fail(f"{key}.label", f"must be letters, digits, - and _, got {label!r}")
+        if label in plabels:
+            _fail(f"{key}.label", f"{label!r} is used twice (give one of them a label)")
+        plabels.add(label)
+        if pname in FIXED_POLICIES:
+            extra = set(entry) - {"name", "label"}
+            if extra:
+                _fail(f"{key}.{sorted(extra)[0]}", f"policy {pname} is not trained and takes no {sorted(extra)[0]}")
+            policies.append(PolicySpec(pname, label))
+            continue
+        if wrapper not in WRAPPERS:
+            _fail(f"{key}.wrapper", f"must be one of {WRAPPERS}, got {wrapper!r}")
+        if pname in ("sac", "td3") and wrapper != "central":
+            _fail(f"{key}.wrapper", f"{pname} runs on the centralized wrapper only")
+        if "timesteps" not in entry:
+            _fail(f"{key}.timesteps", f"is required for learned policy {pname}")
+        timesteps = _int(entry["timesteps"], f"{key}.timesteps", 1)
+        ptasks = entry.get("tasks", tasks)
+        if not (isinstance(ptasks, list) and ptasks and all(t in tasks for t in ptasks)) \
+                or len(set(ptasks)) != len(ptasks):
+            _fail(f"{key}.tasks", f"must be a non-empty list of distinct tasks of the config's {tasks}, got {ptasks!r}")
+        hyper = entry.get("hyperparams")
+        if hyper is not None:
+            file = base / hyper if not pathlib.Path(hyper).is_absolute() else pathlib.Path(hyper)
+            if not file.is_file():
+                _fail(f"{key}.hyperparams", f"{hyper!r} is not a file")
+            hyper = str(file)
+        for task in ptasks:
+            try:
+                load_hyperparams(pname, task, wrapper, hyper)
+            except TrainConfigError as exc:
+                _fail(f"{key}.hyperparams", str(exc))
+        policies.append(PolicySpec(pname, label, wrapper, timesteps, hyper, tuple(ptasks)))
+
+    resolved = {
+        "name": name, "description": data.get("description", ""), "action_mode": action_mode,
+        "scenarios": [{"name": s.spec, "label": s.label, "seeds": list(s.seeds)} for s in scenarios],
+        "tasks": list(tasks),
+        "policies": [dataclasses.asdict(p) | {"tasks": list(p.tasks)} for p in policies],
+        "training_seeds": list(seeds), "evaluation": {"episodes": episodes, "seed": eval_seed},
+    }
+    return Experiment(name, action_mode, tuple(scenarios), tuple(tasks), tuple(policies), seeds, resolved)
+
+
+# ---------------------------------------------------------------------- files
+def atomic_write(path: pathlib.Path, data: str | bytes) -> None:
+    """Write ``data`` to ``path`` via a temporary file and a rename."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "wb") as fh:
+        fh.write(data.encode() if isinstance(data, str) else data)
+        fh.flush()
+        os.fsync(fh.fileno())
+    os.replace(tmp, path)
+
+
+def _npz_bytes(arrays: dict) -> bytes:
+    buf = io.BytesIO()
+    np.savez_compressed(buf, **arrays)
+    return buf.getvalue()
+
+
+# ---------------------------------------------------------------------- units
+def run_unit(unit: Unit, exp: Experiment, run_dir: pathlib.Path) -> str:
+    """Do one unit (idempotent: a finished unit returns at once); returns a one-line status."""
+    if unit.kind == "train":
+        return _train_unit(unit, exp, run_dir)
+    return _eval_unit(unit, exp, run_dir)
+
+
+def _train_unit(unit: Unit, exp: Experiment, run_dir: pathlib.Path) -> str:
+    from baselines.train import TrainConfig, load_hyperparams, train
+
+    out = run_dir / "models" / unit.id
+    if (out / "training.json").is_file() and (out / "final_model.zip").is_file():
+        result = json.loads((out / "training.json").read_text())
+        return f"done earlier: {result['timesteps']} timesteps"
+    p = unit.policy
+    hp = load_hyperparams(p.name, unit.task, p.wrapper, p.hyperparams)
+    cfg = TrainConfig(p.name, unit.task, unit.scenario.spec, p.timesteps, unit.seed, p.wrapper, exp.action_mode, hp)
+    resume = (out / "config.yml").is_file()
+    result = train(cfg, out, progress_bar=False, resume=resume,
+                   command=f"(experiments.run unit {unit.id})")
+    fps = f", SB3 fps {result['fps']:.0f}" if result.get("fps") else ""
+    return f"trained {result['timesteps']} timesteps in {result['wall_time_s']:.1f} s{fps}" + (" (resumed)" if resume else "")
+
+
+def _eval_unit(unit: Unit, exp: Experiment, run_dir: pathlib.Path) -> str:
+    from envs import transport_v0
+
+    from .evaluate import make_policy, run_episode, summarise
+
+    path = run_dir / "evals" / f"{unit.id}.json"
+    if path.is_file():
+        result = json.loads(path.read_text())
+        return f"done earlier: success {result['success_rate']:.2f}"
+    model = run_dir / "models" / unit.id / "final_model.zip" if unit.kind == "eval" and unit.depends else None
+    env = transport_v0.parallel_env(scenario=unit.scenario.spec, action_mode=exp.action_mode)
+    policy = make_policy(unit.policy.name, env, unit.scenario.seeds[0], model)
+    per_episode, trajectory = [], {}
+    for i, seed in enumerate(unit.scenario.seeds):
+        per_episode.append(run_episode(env, policy, seed, trajectory=trajectory if i == 0 else None))
+    env.close()
+    fixed = unit.policy.name in FIXED_POLICIES
+    result = {"unit": unit.id, "policy": unit.policy.label, "algo": unit.policy.name,
+              "wrapper": None if fixed else unit.policy.wrapper,
+              "scenario": unit.scenario.label, "task": unit.task, "training_seed": unit.seed,
+              "action_mode": exp.action_mode, "model": None if model is None else str(model.relative_to(run_dir))}
+    result.update(summarise(per_episode))
+    result["per_episode"] = per_episode
+    atomic_write(path.with_name(f"{unit.id}.traj.npz"), _npz_bytes(trajectory))
+    atomic_write(path, json.dumps(result, indent=2, allow_nan=False))  # last: marks the unit done
+    return f"success {result['success_rate']:.2f} over {result['episodes']} episodes, mean time {result['mean_episode_time_s']:.1f} s"
+
+
+def _worker_init() -> None:
+    """In a worker process: die with the parent (Linux), so a killed run leaves no orphan
+    writing into the run folder while a resume runs."""
+    try:
+        import ctypes
+        import signal
+
+        ctypes.CDLL("libc.so.6").prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
+    import torch
+
+    torch.set_num_threads(1)
+
+
+def _run_units(units: list[Unit], exp: Experiment, run_dir: pathlib.Path, jobs: int, progress: bool) -> None:
+    bar = _progress(len(units), progress)
+    n = len(units)
+
+    def report(k: int, unit: Unit, status: str, seconds: float) -> None:
+        line = f"[{k}/{n}] {unit.kind:<5} {unit.id}: {status} ({seconds:.1f} s)"
+        if bar is not None:
+            bar.write(line)
+            bar.update(1)
+        else:
+            print(line, flush=True)
+
+    if jobs <= 1:
+        for k, unit in enumerate(units, 1):
+            tic = time.perf_counter()
+            report(k, unit, run_unit(unit, exp, run_dir), time.perf_counter() - tic)
+    else:
+        import concurrent.futures as cf
+        import multiprocessing
+
+        done: set[str] = set()
+        pending = list(units)
+        running: dict = {}
+        k = 0
+        with cf.ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("spawn"), initializer=_worker_init) as pool:
+            while pending or running:
+                for unit in list(pending):
+                    if len(running) >= jobs:
+                        break
+                    if unit.depends is None or unit.depends in done:
+                        pending.remove(unit)
+                        running[pool.submit(run_unit, unit, exp, run_dir)] = (unit, time.perf_counter())
+                finished, _ = cf.wait(running, return_when=cf.FIRST_COMPLETED)
+                for future in finished:
+                    unit, tic = running.pop(future)
+                    status = future.result()  # a unit's error stops the run (resume continues it)
+                    done.add(unit.id if unit.kind == "train" else f"eval:{unit.id}")
+                    k += 1
+                    report(k, unit, status, time.perf_counter() - tic)
+    if bar is not None:
+        bar.close()
+
+
+def _progress(total: int, enabled: bool):
+    if not enabled:
+        return None
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        return None
+    return tqdm(total=total, desc="units", unit="unit", file=sys.stderr)
+
+
+# ---------------------------------------------------------------------- results
+def write_results(exp: Experiment, run_dir: pathlib.Path, plots: bool = True) -> list[dict]:
+    """episodes.csv, summary.json, REPORT.md and the plots, from the files in ``run_dir``."""
+    from .summary import summary_rows
+
+    results = {p.stem: json.loads(p.read_text()) for p in sorted((run_dir / "evals").glob("*.json"))}
+    buf = io.StringIO()
+    fields = ["unit", "policy", "algo", "wrapper", "scenario", "task", "training_seed", "seed", "kind", "success",
+              "episode_time_s", "steps", "final_goal_distance_m", "tracking_rmse_m", "max_tracking_error_m",
+              "reference_rmse_m", "collisions", "replans"]
+    writer = csv.DictWriter(buf, fieldnames=fields, extrasaction="ignore", lineterminator="\n")
+    writer.writeheader()
+    for uid, r in results.items():
+        for e in r["per_episode"]:
+            # the unit's scenario label, not the episode's scenario name (they differ for YAML files)
+            writer.writerow({**e, **{k: r[k] for k in ("unit", "policy", "algo", "wrapper", "scenario", "task", "training_seed")}})
+    atomic_write(run_dir / "episodes.csv", buf.getvalue())
+    rows = summary_rows(exp, run_dir, results)
+    atomic_write(run_dir / "summary.json", json.dumps(rows, indent=2, allow_nan=False))
+    from .report import write_report
+
+    write_report(exp, run_dir, rows, results, plots=plots)
+    return rows
+
+
+def run(config: os.PathLike, out: os.PathLike | None = None, resume: bool = False, jobs: int = 1,
+        progress: bool = True, command: str | None = None) -> pathlib.Path:
+    """Run (or resume) the experiment; returns the run folder."""
+    exp = load_config(config)
+    if resume:
+        if out is None:
+            candidates = sorted(pathlib.Path("runs").glob(f"{exp.name}-*"))
+            if not candidates:
+                raise ConfigError(f"--resume: no runs/{exp.name}-* folder to resume (give --out)")
+            out = candidates[-1]
+        run_dir = pathlib.Path(out)
+        saved = run_dir / "config.yml"
+        if not saved.is_file():
+            raise ConfigError(f"--resume: {str(run_dir)!r} has no config.yml (not a run folder)")
+        if yaml.safe_load(saved.read_text()) != exp.resolved:
+            raise ConfigError(f"--resume: the config differs from the one {str(run_dir)!r} was started with")
+    else:
+        run_dir = pathlib.Path(out) if out is not None else pathlib.Path("runs") / f"{exp.name}-{time.strftime('%Y%m%d-%H%M%S')}"
+        if run_dir.exists() and not run_dir.is_dir():
+            raise ConfigError(f"--out {str(run_dir)!r} is a file, not a folder")
+        if (run_dir / "config.yml").is_file():
+            raise ConfigError(f"{str(run_dir)!r} already holds a run: add --resume to continue it")
+        run_dir.mkdir(parents=True, exist_ok=True)
+        atomic_write(run_dir / "config.yml", yaml.safe_dump(exp.resolved, sort_keys=False))
+        atomic_write(run_dir / "command.txt", (command or f"python -m experiments.run {config}") + "\n")
+    tic = time.perf_counter()
+    _run_units(exp.units(), exp, run_dir, jobs, progress)
+    wall = time.perf_counter() - tic
+    timing = run_dir / "timing.json"
+    sessions = json.loads(timing.read_text()) if timing.is_file() else []
+    sessions.append({"wall_time_s": wall, "finished": time.strftime("%Y-%m-%d %H:%M:%S"), "resumed": resume,
+                     "jobs": jobs})
+    atomic_write(timing, json.dumps(sessions, indent=2))
+    write_results(exp, run_dir)
+    return run_dir
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        raise ConfigError(message)
+
+
+def main(argv=None) -> int:
+    parser = _Parser(description="Run an experiment config (see the module docstring).")
+    parser.add_argument("config", type=pathlib.Path)
+    parser.add_argument("--out", type=pathlib.Path, default=None, help="run folder (default runs/<name>-<timestamp>)")
+    parser.add_argument("--resume", action="store_true", help="continue the run in --out (or the newest runs/<name>-*)")
+    parser.add_argument("--jobs", type=int, default=1, help="units run at once (worker processes)")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    raw = sys.argv[1:] if argv is None else list(argv)
+    try:
+        args = parser.parse_args(raw)
+        if args.jobs < 1:
+            raise ConfigError(f"--jobs must be >= 1, got {args.jobs}")
+        run_dir = run(args.config, args.out, args.resume, args.jobs, progress=not args.quiet,
+                      command="python -m experiments.run " + shlex.join(raw))
+    except ConfigError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    print(f"results: {run_dir / 'summary.json'}\nreport:  {run_dir / 'REPORT.md'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,368 @@
+"""The experiment runner (``experiments.run``): a tiny config end to end (summary, episodes,
+report and plots), resume after SIGKILL, config errors before any work, the run-folder guards,
+and the summary's intervals (``experiments.summary``)."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import pathlib
+import re
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+import yaml
+
+from experiments import run as runner
+from experiments.summary import SUMMARY_KEYS, summary_rows, t_interval, wilson_interval
+
+REPO = pathlib.Path(__file__).resolve().parents[1]
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+PPO_TINY = {  # baselines/hyperparams/ppo.yml's structure at a test's scale
+    "n_envs": 1,
+    "eval_freq": 150,      # SB3 evaluations at 150 and 300 timesteps: a two-point learning curve
+    "eval_episodes": 1,
+    "checkpoint_freq": 150,
+    "model": {"policy": "MlpPolicy", "learning_rate": 3.0e-4, "n_steps": 64, "batch_size": 32, "n_epochs": 1,
+              "gamma": 0.99, "policy_kwargs": {"net_arch": [16, 16], "log_std_init": -0.5}},
+    "shared": {"n_envs": 1, "model": {"n_steps": 64, "batch_size": 64}},
+}
+
+
+def write_yaml(path: pathlib.Path, data) -> pathlib.Path:
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    return path
+
+
+def tiny_config(folder: pathlib.Path) -> pathlib.Path:
+    """expert + random + a 300-step PPO (transport only: a learned track policy that fails
+    costs about 4 s per evaluation episode in the planner) on paper_convex and random 0-1,
+    both tasks, one training seed, one episode per fixed scenario."""
+    write_yaml(folder / "ppo_tiny.yml", {"transport": PPO_TINY, "track": PPO_TINY})
+    return write_yaml(folder / "tiny.yaml", {
+        "name": "tiny", "description": "The test suite's end-to-end run.",
+        "scenarios": ["paper_convex", {"name": "random", "seeds": [0, 2]}],
+        "tasks": ["transport", "track"],
+        "policies": ["expert", "random",
+                     {"name": "ppo", "timesteps": 300, "hyperparams": "ppo_tiny.yml", "tasks": ["transport"]}],
+        "training_seeds": [0],
+        "evaluation": {"episodes": 1, "seed": 0},
+    })
+
+
+def fixed_config(folder: pathlib.Path, file: str = "fixed.yaml", **overrides) -> pathlib.Path:
+    """Deterministic units only (no training)."""
+    data = {"name": "fixed", "scenarios": ["paper_convex", {"name": "random", "seeds": [0, 3]}], "tasks": ["transport"],
+            "policies": ["expert", "random"], "evaluation": {"episodes": 1}}
+    data.update(overrides)
+    return write_yaml(folder / file, data)
+
+
+def png_size(path: pathlib.Path) -> tuple[int, int]:
+    """(width, height) from a PNG's IHDR chunk, after checking the signature."""
+    data = path.read_bytes()
+    assert data[:8] == PNG_SIGNATURE, f"{path.name} is not a PNG"
+    assert data[12:16] == b"IHDR"
+    return int.from_bytes(data[16:20], "big"), int.from_bytes(data[20:24], "big")
+
+
+def report_links(run_dir: pathlib.Path) -> list[str]:
+    return re.findall(r"!\[[^\]]*\]\(plots/([^)]+)\)", (run_dir / "REPORT.md").read_text())
+
+
+def read_csv(path: pathlib.Path) -> list[dict]:
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+# ---------------------------------------------------------------------- end to end
+def test_tiny_config_end_to_end_and_a_report_that_survives_missing_files(tmp_path):
+    config = tiny_config(tmp_path)
+    out = tmp_path / "run"
+    assert runner.main([str(config), "--out", str(out), "--quiet"]) == 0
+
+    # summary.json: exactly the documented keys, one row per (scenario, task, policy)
+    rows = json.loads((out / "summary.json").read_text())
+    assert all(set(r) == set(SUMMARY_KEYS) for r in rows)
+    keys = [(r["scenario"], r["task"], r["policy"]) for r in rows]
+    expected = {(s, t, p) for s in ("paper_convex", "random") for t in ("transport", "track") for p in ("expert", "random")}
+    expected |= {("paper_convex", "transport", "ppo"), ("random", "transport", "ppo")}
+    assert len(keys) == len(set(keys)) and set(keys) == expected
+    by = {k: r for k, r in zip(keys, rows)}
+    for r in rows:
+        low, high = r["success_ci95"]
+        assert 0.0 <= low <= r["success_rate"] <= high <= 1.0
+        assert r["episodes"] == (1 if r["scenario"] == "paper_convex" else 2)
+        n = r["episodes"]
+        wins = round(r["success_rate"] * n)
+        assert (low, high) == pytest.approx(wilson_interval(wins, n))  # one seed: the pooled episodes' interval
+        assert 0.0 < r["mean_episode_time_s"] <= 400.0 and isinstance(r["collisions"], int) and r["collisions"] >= 0
+        if r["algo"] in ("expert", "random"):
+            assert r["wrapper"] is None and r["training_steps"] is None and r["training_wall_s"] is None
+            assert r["seeds"] == [] and r["units"] == [f"{r['policy']}-{r['scenario']}"]
+        else:
+            assert r["wrapper"] == "central" and r["seeds"] == [0]
+            assert r["training_steps"] >= 300 and r["training_wall_s"] > 0  # PPO rounds up to whole rollouts
+            assert r["units"] == [f"ppo-transport-{r['scenario']}-s0"]
+    expert = by[("paper_convex", "transport", "expert")]
+    assert expert["success_rate"] == 1.0 and 0.0 < expert["tracking_rmse_m"] < 0.05
+    assert by[("random", "transport", "expert")]["success_rate"] == 1.0  # random scenarios 0 and 1 (docs: 1.00 on 0-99)
+    assert by[("random", "transport", "random")]["success_rate"] == 0.0
+    assert by[("random", "transport", "random")]["tracking_rmse_m"] is None
+    for s in ("paper_convex", "random"):  # untrained policies have no task: their rows repeat per task
+        for p in ("expert", "random"):
+            strip = lambda r: {k: v for k, v in r.items() if k != "task"}
+            assert strip(by[(s, "transport", p)]) == strip(by[(s, "track", p)])
+
+    # episodes.csv: one line per evaluated episode, with the units' labels and the episode seeds
+    lines = read_csv(out / "episodes.csv")
+    units = {"expert-paper_convex": [0], "random-paper_convex": [0], "ppo-transport-paper_convex-s0": [0],
+             "expert-random": [0, 1], "random-random": [0, 1], "ppo-transport-random-s0": [0, 1]}
+    assert sorted((e["unit"], int(e["seed"])) for e in lines) == sorted((u, s) for u, seeds in units.items() for s in seeds)
+    for e in lines:
+        result = json.loads((out / "evals" / f"{e['unit']}.json").read_text())
+        episode = next(x for x in result["per_episode"] if x["seed"] == int(e["seed"]))
+        assert e["scenario"] == result["scenario"] and e["policy"] == result["policy"]
+        assert e["wrapper"] == ("central" if e["algo"] == "ppo" else "")  # none for expert and random
+        assert e["success"] == str(episode["success"]) and int(e["steps"]) == episode["steps"]
+    # each unit's trajectory: the first episode, step by step
+    for uid in units:
+        result = json.loads((out / "evals" / f"{uid}.json").read_text())
+        with np.load(out / "evals" / f"{uid}.traj.npz") as traj:
+            assert traj["robot_poses"].shape == (result["per_episode"][0]["steps"] + 1, 3, 3)
+            assert traj["object_pose"].shape == (result["per_episode"][0]["steps"] + 1, 3)
+            assert (traj["tracking_errors"].shape[0] > 0) == uid.startswith("expert")
+
+    # REPORT.md links exactly the plots, and every plot is a real PNG
+    plots = {
+        "success_rates.png", "learning_paper_convex_transport.png", "learning_random_transport.png",
+        "trajectories_paper_convex.png", "trajectories_random.png", "tracking_paper_convex.png", "tracking_random.png",
+    }
+    assert {p.name for p in (out / "plots").iterdir()} == plots
+    assert sorted(report_links(out)) == sorted(plots)
+    for name in plots:
+        width, height = png_size(out / "plots" / name)
+        assert width >= 300 and height >= 200 and (out / "plots" / name).stat().st_size > 10_000, name
+    report = (out / "REPORT.md").read_text()
+    assert "# Experiment `tiny`" in report and "The test suite's end-to-end run." in report
+    assert f"--out {out}" in report and "CPUs" in report and "Python " in report
+    table = [line for line in report.splitlines() if re.match(r"\| (expert|random|ppo) \|", line)]
+    assert len(table) == len(rows)
+    assert "| expert | paper_convex | transport | 1.00 [" in report
+    assert report.count("*How to read:*") == len(plots)
+    assert not list(out.rglob("*.tmp"))
+
+    # missing or torn inputs: those plots are left out with a note, the rest is drawn
+    (out / "evals" / "expert-paper_convex.traj.npz").unlink()
+    (out / "evals" / "expert-random.traj.npz").write_bytes(b"not an npz")
+    (out / "models" / "ppo-transport-random-s0" / "eval" / "evaluations.npz").unlink()
+    runner.write_results(runner.load_config(config), out)
+    left = {p.name for p in (out / "plots").iterdir()}
+    assert left == plots - {"learning_random_transport.png", "tracking_paper_convex.png", "tracking_random.png"}
+    assert sorted(report_links(out)) == sorted(left)  # the stale PNGs were removed, the links follow
+    report = (out / "REPORT.md").read_text()
+    assert "paper_convex: no expert trajectory" in report and "random: no expert trajectory" in report
+    assert re.search(r"no evaluations\.npz .*: ppo \(random, transport\)", report)
+    assert "paper_convex: no tracking errors" in report and "random: no tracking errors" in report
+
+
+def test_resume_needs_the_same_config_and_a_new_run_an_empty_folder(tmp_path, capsys):
+    config = fixed_config(tmp_path, scenarios=["paper_convex"], policies=["expert"])
+    out = tmp_path / "run"
+    assert runner.main([str(config), "--out", str(out), "--quiet"]) == 0
+    files = lambda: {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
+    before = files()
+    capsys.readouterr()
+
+    assert runner.main([str(config), "--out", str(out), "--quiet"]) == 2
+    assert "already holds a run" in capsys.readouterr().err
+    changed = fixed_config(tmp_path, "changed.yaml", scenarios=["paper_convex"], policies=["expert"],
+                           evaluation={"episodes": 2})
+    assert runner.main([str(changed), "--resume", "--out", str(out), "--quiet"]) == 2
+    assert "differs" in capsys.readouterr().err
+    assert files() == before  # neither touched the run
+
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    assert runner.main([str(changed), "--resume", "--out", str(empty), "--quiet"]) == 2
+    assert "no config.yml" in capsys.readouterr().err and not any(empty.iterdir())
+
+
+# ---------------------------------------------------------------------- config errors
+def _base(folder: pathlib.Path) -> dict:
+    write_yaml(folder / "ppo_tiny.yml", {"transport": PPO_TINY, "track": PPO_TINY})
+    return {"name": "bad", "scenarios": ["paper_convex", {"name": "random", "seeds": [0, 2]}],
+            "tasks": ["transport", "track"],
+            "policies": ["expert", "random", {"name": "ppo", "timesteps": 300, "hyperparams": "ppo_tiny.yml"}],
+            "training_seeds": [0], "evaluation": {"episodes": 1}}
+
+
+def _set(path: list, value):
+    """A config edit: set data[path[0]][path[1]]... = value (a None value deletes the key)."""
+    def edit(data):
+        target = data
+        for key in path[:-1]:
+            target = target[key]
+        if value is None:
+            del target[path[-1]]
+        else:
+            target[path[-1]] = value
+        return data
+    return edit
+
+
+BAD_CONFIGS = {
+    "unknown top-level key": (_set(["budget"], 5), "'budget'"),
+    "unknown policy key": (_set(["policies", 2, "learning_rate"], 0.1), "'policies[2].learning_rate'"),
+    "bad policy name": (_set(["policies", 0], "exprt"), "'policies[0].name'"),
+    "missing timesteps": (_set(["policies", 2, "timesteps"], None), "'policies[2].timesteps'"),
+    "zero timesteps": (_set(["policies", 2, "timesteps"], 0), "'policies[2].timesteps'"),
+    "missing scenario file": (_set(["scenarios", 0], "no_such_scenario.yaml"), "'scenarios[0]'"),
+    "empty seed range": (_set(["scenarios", 1, "seeds"], [3, 3]), "'scenarios[1].seeds'"),
+    "negative seed": (_set(["scenarios", 1, "seeds"], [-1, 2]), "'scenarios[1].seeds'"),
+    "one-number seed range": (_set(["scenarios", 1, "seeds"], [4]), "'scenarios[1].seeds'"),
+    "training for the expert": (_set(["policies", 0], {"name": "expert", "timesteps": 10}), "'policies[0].timesteps'"),
+    "sac on the shared wrapper": (_set(["policies", 2], {"name": "sac", "wrapper": "shared", "timesteps": 10}),
+                                  "'policies[2].wrapper'"),
+    "a task the config lacks": (_set(["policies", 2, "tasks"], ["push"]), "'policies[2].tasks'"),
+    "missing hyperparameter file": (_set(["policies", 2, "hyperparams"], "none.yml"), "'policies[2].hyperparams'"),
+    "label used twice": (_set(["policies", 1], {"name": "random", "label": "expert"}), "'policies[1].label'"),
+    "no episodes": (_set(["evaluation", "episodes"], 0), "'evaluation.episodes'"),
+    "unknown task": (_set(["tasks"], ["transport", "carry"]), "'tasks'"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_CONFIGS))
+def test_bad_config_exits_2_naming_the_key_before_any_work(tmp_path, capsys, case):
+    edit, key = BAD_CONFIGS[case]
+    config = write_yaml(tmp_path / "bad.yaml", edit(_base(tmp_path)))
+    out = tmp_path / "out"
+    assert runner.main([str(config), "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: ") and key in err and len(err.strip().splitlines()) == 1
+    assert not out.exists()  # validated before the run folder is made
+
+
+def test_unreadable_config_and_bad_jobs_exit_2(tmp_path, capsys):
+    assert runner.main([str(tmp_path / "missing.yaml"), "--quiet"]) == 2
+    assert "missing.yaml" in capsys.readouterr().err
+    (tmp_path / "list.yaml").write_text("- name: x\n")
+    assert runner.main([str(tmp_path / "list.yaml"), "--quiet"]) == 2
+    assert "mapping" in capsys.readouterr().err
+    good = write_yaml(tmp_path / "good.yaml", _base(tmp_path))
+    assert runner.main([str(good), "--jobs", "0", "--out", str(tmp_path / "out"), "--quiet"]) == 2
+    assert "--jobs" in capsys.readouterr().err and not (tmp_path / "out").exists()
+
+
+def test_shipped_configs_are_valid():
+    quick = runner.load_config(REPO / "experiments" / "configs" / "quick.yaml")
+    assert [s.label for s in quick.scenarios] == ["paper_convex", "paper_concave", "random"]
+    assert quick.scenarios[2].seeds == (0, 1, 2) and quick.tasks == ("transport",)
+    assert [p.label for p in quick.policies] == ["expert", "random", "ppo"] and quick.training_seeds == (0,)
+    full = runner.load_config(REPO / "experiments" / "configs" / "full.yaml")
+    labels = {p.label: p for p in full.policies}
+    assert set(labels) == {"expert", "random", "ppo", "ppo_shared", "sac", "td3", "bc", "bc_ppo"}
+    assert labels["ppo_shared"].wrapper == "shared" and full.training_seeds == (0, 1)
+    assert labels["ppo"].tasks == ("transport", "track") and labels["bc"].tasks == ("transport", "track")
+    assert labels["sac"].tasks == labels["td3"].tasks == ("transport",)
+    assert full.scenarios[1].seeds == tuple(range(20)) and full.scenarios[0].seeds == tuple(range(5))
+
+
+# ---------------------------------------------------------------------- summary
+def test_wilson_interval_known_values():
+    z2 = 1.96**2
+    low, high = wilson_interval(0, 10)
+    assert low == 0.0 and high == pytest.approx(z2 / (10 + z2))  # 0/n: upper bound z^2 / (n + z^2) = 0.2775
+    assert high == pytest.approx(0.2775, abs=1e-4)
+    assert wilson_interval(5, 10) == pytest.approx((0.2366, 0.7634), abs=1e-4)
+    low, high = wilson_interval(10, 10)  # symmetric to 0/10
+    assert high == 1.0 and low == pytest.approx(1 - z2 / (10 + z2))
+    assert wilson_interval(0, 0) == (0.0, 1.0)
+    low, high = wilson_interval(30, 100)  # narrower with more episodes, and it contains the rate
+    assert low < 0.3 < high and high - low < wilson_interval(3, 10)[1] - wilson_interval(3, 10)[0]
+
+
+def test_t_interval_known_values():
+    # mean 0.5, sd 0.1, n = 3: half width t(0.975, 2 dof) * 0.1 / sqrt(3), t = 4.303
+    low, high = t_interval([0.4, 0.5, 0.6])
+    assert (low, high) == pytest.approx((0.5 - 4.303 * 0.1 / math.sqrt(3), 0.5 + 4.303 * 0.1 / math.sqrt(3)), abs=1e-6)
+    low, high = t_interval([0.2, 0.4])  # 2 seeds: t = 12.706, so the interval is clipped to [0, 1]
+    assert (low, high) == (0.0, 1.0)
+    assert t_interval([0.7, 0.7, 0.7]) == pytest.approx((0.7, 0.7))
+    low, high = t_interval([0.9, 1.0, 1.0, 1.0])
+    assert high == 1.0 and low == pytest.approx(0.975 - 3.182 * 0.05 / 2)
+
+
+def test_summary_rows_average_over_training_seeds(tmp_path):
+    write_yaml(tmp_path / "ppo_tiny.yml", {"transport": PPO_TINY})
+    exp = runner.load_config(write_yaml(tmp_path / "two.yaml", {
+        "name": "two", "scenarios": [{"name": "random", "seeds": [0, 4]}],
+        "policies": ["expert", {"name": "ppo", "timesteps": 100, "hyperparams": "ppo_tiny.yml"}],
+        "training_seeds": [0, 1]}))
+
+    def unit(successes, rmse=None):
+        episodes = [{"success": s, "episode_time_s": 100.0 + 10 * k, "collisions": k} for k, s in enumerate(successes)]
+        return {"success_rate": float(np.mean(successes)), "mean_tracking_rmse_m": rmse, "mean_reference_rmse_m": rmse,
+                "per_episode": episodes}
+
+    results = {"expert-random": unit([True, True, True, False], 0.01),
+               "ppo-transport-random-s0": unit([True, False, False, False]),
+               "ppo-transport-random-s1": unit([True, True, True, False])}
+    for seed, steps, wall in ((0, 128, 3.0), (1, 192, 5.0)):
+        folder = tmp_path / "models" / f"ppo-transport-random-s{seed}"
+        folder.mkdir(parents=True)
+        (folder / "training.json").write_text(json.dumps({"timesteps": steps, "wall_time_s": wall}))
+    rows = {r["policy"]: r for r in summary_rows(exp, tmp_path, results)}
+    assert list(rows) == ["expert", "ppo"]
+    expert, ppo = rows["expert"], rows["ppo"]
+    assert expert["success_rate"] == 0.75 and expert["success_ci95"] == pytest.approx(list(wilson_interval(3, 4)))
+    assert ppo["success_rate"] == 0.5 and ppo["success_ci95"] == pytest.approx(list(t_interval([0.25, 0.75])))
+    assert ppo["episodes"] == 8 and ppo["collisions"] == 2 * (0 + 1 + 2 + 3) and ppo["seeds"] == [0, 1]
+    assert ppo["training_steps"] == 160 and ppo["training_wall_s"] == 4.0 and ppo["tracking_rmse_m"] is None
+    assert expert["tracking_rmse_m"] == 0.01 and expert["mean_episode_time_s"] == 115.0
+    del results["ppo-transport-random-s1"]  # a seed not evaluated yet: no row for the policy
+    assert [r["policy"] for r in summary_rows(exp, tmp_path, results)] == ["expert"]
+
+
+# ---------------------------------------------------------------------- resume after a kill (last: it runs
+# on the other xdist worker than the end-to-end test)
+def test_resume_after_sigkill_gives_the_uninterrupted_results(tmp_path):
+    config = fixed_config(tmp_path)
+    killed = tmp_path / "killed"
+    proc = subprocess.Popen([sys.executable, "-m", "experiments.run", str(config), "--out", str(killed), "--quiet"],
+                            cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    deadline = time.monotonic() + 60
+    try:
+        while not list((killed / "evals").glob("*.json")):
+            assert proc.poll() is None, f"the run ended before it was killed: {proc.stderr.read().decode()[-2000:]}"
+            assert time.monotonic() < deadline, "no unit finished within 60 s"
+            time.sleep(0.02)
+    finally:
+        proc.send_signal(signal.SIGKILL)
+        proc.wait()
+        proc.stderr.close()
+    finished = {p.name: p.read_bytes() for p in (killed / "evals").glob("*.json")}
+    assert 1 <= len(finished) < 4, "killed after every unit was done: nothing left to resume"
+    for name, data in finished.items():  # a finished unit's files are whole
+        json.loads(data)
+        with np.load(killed / "evals" / name.replace(".json", ".traj.npz")) as traj:
+            assert traj["robot_poses"].ndim == 3
+    assert not (killed / "summary.json").exists() and not (killed / "REPORT.md").exists()
+
+    fresh = tmp_path / "fresh"
+    assert runner.main([str(config), "--out", str(fresh), "--quiet"]) == 0
+    assert runner.main([str(config), "--resume", "--out", str(killed), "--quiet"]) == 0
+
+    assert json.loads((killed / "summary.json").read_text()) == json.loads((fresh / "summary.json").read_text())
+    assert (killed / "episodes.csv").read_text() == (fresh / "episodes.csv").read_text()
+    assert len(read_csv(killed / "episodes.csv")) == 2 * (1 + 3)  # expert and random on 1 + 3 episodes
+    for name, data in finished.items():  # resume kept the finished units rather than redoing them
+        assert (killed / "evals" / name).read_bytes() == data
+    sessions = json.loads((killed / "timing.json").read_text())
+    assert len(sessions) == 1 and sessions[0]["resumed"] is True  # the killed session recorded none
+    assert sorted(report_links(killed)) == sorted(p.name for p in (killed / "plots").iterdir())
