@@ -267,10 +267,11 @@ def test_shipped_configs_are_valid():
     full = runner.load_config(REPO / "experiments" / "configs" / "full.yaml")
     labels = {p.label: p for p in full.policies}
     assert set(labels) == {"expert", "random", "ppo", "ppo_shared", "sac", "td3", "bc", "bc_ppo"}
-    assert labels["ppo_shared"].wrapper == "shared" and full.training_seeds == (0, 1)
-    assert labels["ppo"].tasks == ("transport", "track") and labels["bc"].tasks == ("transport", "track")
-    assert labels["sac"].tasks == labels["td3"].tasks == ("transport",)
-    assert full.scenarios[1].seeds == tuple(range(20)) and full.scenarios[0].seeds == tuple(range(5))
+    assert labels["ppo_shared"].wrapper == "shared" and full.training_seeds == (0, 1, 2)
+    for both in ("ppo", "bc", "bc_ppo"):
+        assert labels[both].tasks == ("transport", "track")
+    assert labels["sac"].tasks == labels["td3"].tasks == labels["ppo_shared"].tasks == ("transport",)
+    assert full.scenarios[1].seeds == tuple(range(20)) and full.scenarios[0].seeds == (0, 1)
 
 
 # ---------------------------------------------------------------------- summary
