@@ -118,8 +118,8 @@ def _markdown(exp, run_dir: pathlib.Path, rows: list[dict], sections: list[Secti
 
     lines += ["## Summary", "",
               "Success rate with its 95 % interval (learned policies with two or more training seeds: the mean of "
-              "the seeds' rates and Student's t interval over seeds; otherwise the pooled episodes' rate and Wilson "
-              "interval). Mean episode time in simulated seconds (400 s = timed out); tracking RMSE: robot position "
+              "the seeds' rates and Student's t interval over seeds, or the pooled episodes' Wilson interval when "
+              "every seed has the same rate; otherwise the pooled episodes' rate and Wilson interval). Mean episode time in simulated seconds (400 s = timed out); tracking RMSE: robot position "
               "error to the planner's reference during transport (policies with a reference that reached transport); "
               "reference RMSE: the same over every step with a reference, approach included (the track task's "
               "figure, comparable between the expert's controllers and a learned one); collisions: "
@@ -286,6 +286,8 @@ def _unit(label: str, task: str, scenario: str, seed: int) -> str:
 
 # ---------------------------------------------------------------------- 1. learning curves
 def _learning_curves(exp, run_dir, rows, results, section: Section, atomic_write) -> None:
+    from matplotlib.ticker import FuncFormatter
+
     learned = _learned(exp)
     if not learned:
         section.notes.append("no learned policy in this config")
@@ -324,7 +326,8 @@ def _learning_curves(exp, run_dir, rows, results, section: Section, atomic_write
                 axes[0].set_ylim(-0.05, 1.05)
             axes[-1].set_ylabel("evaluation mean return")
             for ax in axes:
-                ax.set_xlabel("training timesteps")
+                ax.set_xlabel("training timesteps (thousands)")
+                ax.xaxis.set_major_formatter(FuncFormatter(lambda x, _: f"{x / 1000:g}"))
                 ax.grid(True, alpha=0.3)
             axes[-1].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
             fig.suptitle(f"{sc.label}, task {task}: SB3 evaluations during training "

@@ -8,7 +8,9 @@ Each row (``SUMMARY_KEYS``; times in seconds, lengths in metres):
   rate over the evaluation episodes; for expert and random the rate over the episodes;
 * ``success_ci95`` [low, high]: with two or more training seeds, Student's t interval of the
   seed means (clipped to [0, 1]); otherwise (one seed, or expert/random) the Wilson score
-  interval of the pooled episodes;
+  interval of the pooled episodes. When every seed has the same rate the t interval collapses
+  to that point, which would claim a certainty that a handful of episodes cannot give: the
+  Wilson interval of the pooled episodes is given instead;
 * ``mean_episode_time_s``, ``tracking_rmse_m`` (mean of the units' mean transport-phase
   tracking RMSE; null when the policy has no reference or never reached transport),
   ``reference_rmse_m`` (the same over every step with a planner reference, approach included:
@@ -71,11 +73,11 @@ def summary_rows(exp, run_dir: pathlib.Path, results: dict[str, dict]) -> list[d
                     continue  # not evaluated (yet)
                 episodes = [e for u in units for e in u["per_episode"]]
                 wins = sum(bool(e["success"]) for e in episodes)
-                if fixed or len(units) < 2:
-                    rate = wins / len(episodes)
+                per_seed = [u["success_rate"] for u in units]
+                if fixed or len(units) < 2 or len(set(per_seed)) == 1:
+                    rate = wins / len(episodes) if fixed or len(units) < 2 else float(np.mean(per_seed))
                     ci = wilson_interval(wins, len(episodes))
                 else:
-                    per_seed = [u["success_rate"] for u in units]
                     rate = float(np.mean(per_seed))
                     ci = t_interval(per_seed)
                 rmse = [u["mean_tracking_rmse_m"] for u in units if u["mean_tracking_rmse_m"] is not None]

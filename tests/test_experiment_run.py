@@ -326,6 +326,10 @@ def test_summary_rows_average_over_training_seeds(tmp_path):
     assert ppo["episodes"] == 8 and ppo["collisions"] == 2 * (0 + 1 + 2 + 3) and ppo["seeds"] == [0, 1]
     assert ppo["training_steps"] == 160 and ppo["training_wall_s"] == 4.0 and ppo["tracking_rmse_m"] is None
     assert expert["tracking_rmse_m"] == 0.01 and expert["mean_episode_time_s"] == 115.0
+    # seeds that agree exactly: not the t interval's zero width, the pooled episodes' Wilson interval
+    agreeing = {**results, "ppo-transport-random-s1": unit([True, False, False, False])}
+    ppo = {r["policy"]: r for r in summary_rows(exp, tmp_path, agreeing)}["ppo"]
+    assert ppo["success_rate"] == 0.25 and ppo["success_ci95"] == pytest.approx(list(wilson_interval(2, 8)))
     del results["ppo-transport-random-s1"]  # a seed not evaluated yet: no row for the policy
     assert [r["policy"] for r in summary_rows(exp, tmp_path, results)] == ["expert"]
 
