@@ -244,9 +244,6 @@ class ExpertPolicy:
         reference rows (x [m], y [m], theta [rad], v [m/s], omega [rad/s], vdot [m/s^2]) in
         robot order, or None while backing off. A learned controller can track these rows in
         place of ``control`` (``baselines.tracking``)."""
-        rp = snap.robot_params
-        if self._ismc is None or self._ismc.robot != rp:
-            self._ismc = AdaptiveISMC(self.preset.dynamic, robot=rp, n_robots=3)
         if snap.step == 0 and (self.log or self._referenced):
             self.reset()
         self._referenced = True
@@ -276,6 +273,8 @@ class ExpertPolicy:
         SMC (Eqs. 26-36) gives (v_d, omega_d); in torque mode the adaptive ISMC (Eqs. 37-44)
         turns them into wheel torques. ``rows=None`` drives ``backoff_command``."""
         rp = snap.robot_params
+        if self._ismc is None or self._ismc.robot != rp:
+            self._ismc = AdaptiveISMC(self.preset.dynamic, robot=rp, n_robots=3)
         if rows is None:
             v, w = self.backoff_command(snap)
         else:
