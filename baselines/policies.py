@@ -47,13 +47,12 @@ class LearnedPolicy:
         self.model = sb3_class(cfg.algo).load(model_path, device="cpu")
         self._env = env
         self.generator = None
-        self._bounds = None
+        width = base.observation_layout.size
         if cfg.task == "track":
-            from .tracking import ReferenceGenerator, TrackingParallelEnv
+            from .tracking import REFERENCE_FIELDS, ReferenceGenerator
 
             self.generator = ReferenceGenerator(env)
-            self._bounds = TrackingParallelEnv(env)._bounds
-        width = base.observation_layout.size + (len(self._bounds) if self._bounds is not None else 0)
+            width += len(REFERENCE_FIELDS)
         expected = 3 * width if cfg.wrapper == "central" else width
         if self.model.observation_space.shape != (expected,):
             raise ConfigError(f"{model_path}: observation size {self.model.observation_space.shape} does not fit "
@@ -81,8 +80,7 @@ class LearnedPolicy:
             if episode_start is not None and bool(np.any(episode_start)):
                 self.generator.reset()
             snap = self._env.unwrapped.snapshot()
-            rows = self.generator.update(snap)
-            obs = np.concatenate([obs, self.generator.features(snap, rows, self._bounds)], axis=1)
+            obs = np.concatenate([obs, self.generator.features(snap, self.generator.update(snap))], axis=1)
         if self.config.wrapper == "central":
             action, _ = self.model.predict(obs.reshape(-1), deterministic=deterministic)
             action = np.asarray(action).reshape(3, 2)

@@ -46,6 +46,13 @@ class TrackingWeights:
                 raise ValueError(f"TrackingWeights.{field.name} must be finite and >= 0, got {value!r}")
 
 
+def reference_bounds(p) -> np.ndarray:
+    """(6,) float32 bounds of ``REFERENCE_FIELDS`` for ``ObservationParams`` ``p``: ±position_bound
+    for the position, ±1 for cos/sin, ±velocity_bound and ±angular_velocity_bound for v_w, omega_w."""
+    return np.array([p.position_bound, p.position_bound, 1.0, 1.0, p.velocity_bound, p.angular_velocity_bound],
+                    dtype=np.float32)
+
+
 class ReferenceGenerator:
     """The paper's planner as a reference source, one per env.
 
@@ -62,6 +69,8 @@ class ReferenceGenerator:
     def __init__(self, env, params: ExpertParams = ExpertParams()):
         self.expert = ExpertPolicy(env, params)
         self.rows: np.ndarray | None = None
+        self.bounds = reference_bounds(getattr(env, "unwrapped", env).obs_params)
+        """Bounds of the ``features`` (``reference_bounds`` of the env's observation parameters)."""
 
     @property
     def transport_errors(self) -> list[np.ndarray]:
@@ -97,22 +106,21 @@ class ReferenceGenerator:
         self.rows = np.array(rows, dtype=float)
         return self.rows
 
-    @staticmethod
-    def features(snap, rows: np.ndarray, bounds: np.ndarray) -> np.ndarray:
-        """(3, 6) float32 ``REFERENCE_FIELDS`` per robot, clipped to ``±bounds``."""
+    def features(self, snap, rows: np.ndarray) -> np.ndarray:
+        """(3, 6) float32 ``REFERENCE_FIELDS`` per robot, clipped to ``±self.bounds``."""
         poses = snap.robot_poses
         c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
         dx, dy = rows[:, 0] - poses[:, 0], rows[:, 1] - poses[:, 1]
         dth = rows[:, 2] - poses[:, 2]
         out = np.column_stack([c * dx + s * dy, -s * dx + c * dy, np.cos(dth), np.sin(dth), rows[:, 3], rows[:, 4]])
-        return np.clip(out, -bounds, bounds).astype(np.float32)
+        return np.clip(out, -self.bounds, self.bounds).astype(np.float32)
 
     @staticmethod
     def errors(snap, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Per robot: position error [m] and |heading error| [rad] to ``rows``."""
         poses = snap.robot_poses
         position = np.hypot(rows[:, 0] - poses[:, 0], rows[:, 1] - poses[:, 1])
-        heading = np.abs([wrap_angle(a) for a in rows[:, 2] - poses[:, 2]])
+        heading = np.abs(wrap_angle(rows[:, 2] - poses[:, 2]))
         return position, heading
 
     def smc_action(self, snap) -> np.ndarray:
@@ -126,9 +134,8 @@ class ReferenceGenerator:
 class TrackingParallelEnv(ParallelEnv):
     """A ``transport_v0`` ParallelEnv with each robot's planner reference in its observation.
 
-    Observation: the base env's (71 entries by default) followed by ``REFERENCE_FIELDS`` (6):
-    bounds ±position_bound for the position, ±1 for cos/sin, ±velocity_bound and
-    ±angular_velocity_bound for v_w, omega_w (``ObservationParams``); clipped.
+    Observation: the base env's (71 entries by default) followed by ``REFERENCE_FIELDS`` (6),
+    bounded by ``reference_bounds`` and clipped.
 
     Reward per agent: the base team reward minus ``weights.position`` x its position error [m]
     minus ``weights.heading`` x its heading error [rad], both to the reference of the new step.
@@ -150,13 +157,11 @@ class TrackingParallelEnv(ParallelEnv):
         self.possible_agents = list(env.possible_agents)
         self.agents: list[str] = []
         self.render_mode = env.render_mode
-        p = base.obs_params
-        self._bounds = np.array([p.position_bound, p.position_bound, 1.0, 1.0, p.velocity_bound, p.angular_velocity_bound],
-                                dtype=np.float32)
-        low = np.concatenate([base.observation_layout.low, -self._bounds]).astype(np.float32)
-        high = np.concatenate([base.observation_layout.high, self._bounds]).astype(np.float32)
-        self._obs_space = spaces.Box(low, high, dtype=np.float32)
         self.generator = ReferenceGenerator(env, expert)
+        bounds = self.generator.bounds
+        low = np.concatenate([base.observation_layout.low, -bounds]).astype(np.float32)
+        high = np.concatenate([base.observation_layout.high, bounds]).astype(np.float32)
+        self._obs_space = spaces.Box(low, high, dtype=np.float32)
 
     @property
     def unwrapped(self):
@@ -168,34 +173,35 @@ class TrackingParallelEnv(ParallelEnv):
     def action_space(self, agent: str) -> spaces.Box:
         return self.env.action_space(agent)
 
-    def _augment(self, obs: dict) -> tuple[dict, np.ndarray, np.ndarray]:
+    def _augment(self, obs: dict, infos: dict) -> tuple[dict, np.ndarray, np.ndarray]:
+        """Advance the planner one step; the observations with their reference features, and the
+        robots' position and heading errors (also written into ``infos``)."""
         snap = self.env.unwrapped.snapshot()
         rows = self.generator.update(snap)
-        feats = self.generator.features(snap, rows, self._bounds)
+        feats = self.generator.features(snap, rows)
         position, heading = self.generator.errors(snap, rows)
         out = {a: np.concatenate([obs[a], feats[i]]) for i, a in enumerate(self.possible_agents) if a in obs}
+        for i, a in enumerate(self.possible_agents):
+            if a in infos:
+                infos[a].update(tracking_error_m=float(position[i]), heading_error_rad=float(heading[i]),
+                                phase=self.generator.phase)
         return out, position, heading
 
     def reset(self, seed: int | None = None, options: dict | None = None):
         obs, infos = self.env.reset(seed=seed, options=options)
         self.generator.reset()
         self.agents = list(self.env.agents)
-        obs, position, heading = self._augment(obs)
-        for i, a in enumerate(self.possible_agents):
-            infos[a].update(tracking_error_m=float(position[i]), heading_error_rad=float(heading[i]),
-                            phase=self.generator.phase)
+        obs, _, _ = self._augment(obs, infos)
         return obs, infos
 
     def step(self, actions):
         obs, rewards, terminations, truncations, infos = self.env.step(actions)
         self.agents = list(self.env.agents)
-        obs, position, heading = self._augment(obs)
+        obs, position, heading = self._augment(obs, infos)
         w = self.weights
         for i, a in enumerate(self.possible_agents):
             if a in rewards:
                 rewards[a] = float(rewards[a] - w.position * position[i] - w.heading * heading[i])
-                infos[a].update(tracking_error_m=float(position[i]), heading_error_rad=float(heading[i]),
-                                phase=self.generator.phase)
         return obs, rewards, terminations, truncations, infos
 
     def state(self) -> np.ndarray:
