@@ -29,6 +29,8 @@ import pathlib
 
 import numpy as np
 
+from .files import atomic_save
+
 DEMO_KEYS = ("observations", "actions", "rewards", "episode_starts", "scenario_seeds", "episode_success", "episode_seeds")
 
 
@@ -96,11 +98,11 @@ def collect_demonstrations(make_env, steps: int, seed: int, noise: float = 0.0, 
 
 def save_demonstrations(data: dict, path: os.PathLike) -> None:
     """Write ``data`` to ``path`` (npz) atomically: a killed write leaves no file behind."""
-    path = pathlib.Path(path)
-    tmp = path.with_name(path.name + ".tmp")
-    with open(tmp, "wb") as fh:
-        np.savez_compressed(fh, **data)
-    os.replace(tmp, path)
+    def save(tmp: pathlib.Path) -> None:
+        with open(tmp, "wb") as fh:  # a file object: np.savez would append ".npz" to the bare name
+            np.savez_compressed(fh, **data)
+
+    atomic_save(save, path)
 
 
 def load_demonstrations(path: os.PathLike) -> dict:

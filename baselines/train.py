@@ -59,6 +59,7 @@ import yaml
 
 from envs.transport.scenario import BUILTIN_NAMES
 
+from .files import atomic_save, atomic_write, write_json
 from .tasks import TASKS
 
 ALGOS = ("ppo", "sac", "td3", "bc", "bc_ppo")
@@ -208,13 +209,6 @@ def make_vec_env(cfg: TrainConfig, n: int, seed: int, monitor: pathlib.Path | No
 
 
 # ---------------------------------------------------------------------- callbacks
-def _atomic_save(save, path: pathlib.Path) -> None:
-    """``save(tmp)`` then rename to ``path``: a killed save leaves no file under ``path``."""
-    tmp = path.with_name(path.name + ".tmp")
-    save(tmp)
-    os.replace(tmp, path)
-
-
 def _callbacks(cfg: TrainConfig, hp: dict, out: pathlib.Path, eval_env, session: dict):
     from stable_baselines3.common.callbacks import BaseCallback, EvalCallback
 
@@ -246,10 +240,10 @@ def _callbacks(cfg: TrainConfig, hp: dict, out: pathlib.Path, eval_env, session:
                 folder.mkdir(exist_ok=True)
                 n = self.num_timesteps
                 if hasattr(self.model, "replay_buffer") and self.model.replay_buffer is not None:
-                    _atomic_save(self.model.save_replay_buffer, folder / f"rl_model_{n}_steps_replay_buffer.pkl")
-                _atomic_save(self.model.save, folder / f"rl_model_{n}_steps.zip")
+                    atomic_save(self.model.save_replay_buffer, folder / f"rl_model_{n}_steps_replay_buffer.pkl")
+                atomic_save(self.model.save, folder / f"rl_model_{n}_steps.zip")
                 state = {"timesteps": n, "wall_time_s": session["prior_wall_s"] + time.perf_counter() - session["start"]}
-                _write_json(folder / f"rl_model_{n}_steps.json", state)
+                write_json(folder / f"rl_model_{n}_steps.json", state)
             return True
 
     n_envs = hp["n_envs"] * (3 if cfg.wrapper == "shared" else 1)  # VecEnv rows per training step
@@ -285,10 +279,6 @@ def _restore_evaluations(cb, path: pathlib.Path, upto: int) -> None:
 
 
 # ---------------------------------------------------------------------- files
-def _write_json(path: pathlib.Path, data: dict) -> None:
-    _atomic_save(lambda p: pathlib.Path(p).write_text(json.dumps(data, indent=2, allow_nan=False)), path)
-
-
 def latest_checkpoint(out: pathlib.Path) -> tuple[int, pathlib.Path] | None:
     """The newest complete checkpoint in DIR/checkpoints: (timesteps, path), or None."""
     found = []
@@ -312,7 +302,7 @@ def read_config(out: pathlib.Path) -> TrainConfig:
 
 
 # ---------------------------------------------------------------------- training
-def _new_model(cfg: TrainConfig, hp: dict, env, out: pathlib.Path):
+def _new_model(cfg: TrainConfig, hp: dict, env):
     kwargs = copy.deepcopy(hp["model"])  # SB3 writes into policy_kwargs (SAC/TD3 add use_sde)
     policy = kwargs.pop("policy", "MlpPolicy")
     if hp.get("action_noise_std"):
@@ -326,7 +316,7 @@ def _new_model(cfg: TrainConfig, hp: dict, env, out: pathlib.Path):
         raise ConfigError(f"hyperparameters of {cfg.algo}/{cfg.task}: {exc}") from None
 
 
-def _clone(cfg: TrainConfig, hp: dict, env, out: pathlib.Path, progress_bar: bool):
+def _clone(cfg: TrainConfig, hp: dict, env, out: pathlib.Path):
     """Demonstrations (collected or loaded) and a BC-trained PPO model."""
     from .bc import BCParams, behaviour_clone, collect_demonstrations, load_demonstrations, save_demonstrations
     from .tasks import make_parallel
@@ -345,7 +335,7 @@ def _clone(cfg: TrainConfig, hp: dict, env, out: pathlib.Path, progress_bar: boo
                                       DEMO_SEED + SEED_STRIDE * cfg.seed, float(hp.get("demo_noise", 0.0)))
         save_demonstrations(data, demo_path)
         collect_s = time.perf_counter() - tic
-    model = _new_model(cfg, hp, env, out)
+    model = _new_model(cfg, hp, env)
     tic = time.perf_counter()
     history = behaviour_clone(model.policy, data, cfg.wrapper, BCParams(**hp.get("bc", {})), seed=cfg.seed)
     history.update(demo_steps=int(len(data["observations"])), demo_episodes=int(len(data["episode_seeds"])),
@@ -354,7 +344,7 @@ def _clone(cfg: TrainConfig, hp: dict, env, out: pathlib.Path, progress_bar: boo
     # JSON has no NaN: the losses of a missing validation split (a single episode) become null
     nan_to_none = lambda v: None if isinstance(v, float) and math.isnan(v) else v
     history = {k: [nan_to_none(x) for x in v] if isinstance(v, list) else nan_to_none(v) for k, v in history.items()}
-    _write_json(out / "bc.json", history)
+    write_json(out / "bc.json", history)
     return model, history
 
 
@@ -371,7 +361,7 @@ def train(cfg: TrainConfig, out: os.PathLike, progress_bar: bool = True, resume:
         return json.loads((out / "training.json").read_text())  # finished: nothing to do
     out.mkdir(parents=True, exist_ok=True)
     if not resume:
-        _atomic_save(lambda p: pathlib.Path(p).write_text(yaml.safe_dump(cfg.to_dict(), sort_keys=False)), out / "config.yml")
+        atomic_write(out / "config.yml", yaml.safe_dump(cfg.to_dict(), sort_keys=False))
         if command:
             (out / "command.txt").write_text(command + "\n")
     torch.set_num_threads(1)
@@ -386,21 +376,19 @@ def train(cfg: TrainConfig, out: os.PathLike, progress_bar: bool = True, resume:
             prior_wall = float(json.loads(state_file.read_text())["wall_time_s"])
     session = {"start": time.perf_counter(), "prior_wall_s": prior_wall, "start_timesteps": start_timesteps}
     env = make_vec_env(cfg, hp["n_envs"], TRAIN_SEED + SEED_STRIDE * cfg.seed, out / "monitor" / f"train_s{k}")
-    (out / "monitor").mkdir(exist_ok=True)
     bc_history = None
     if found:
         model = sb3_class(cfg.algo).load(found[1], env=env, device="cpu")
         buffer = found[1].with_name(found[1].stem + "_replay_buffer.pkl")
         if cfg.algo in OFF_POLICY and buffer.is_file():
             model.load_replay_buffer(buffer)
-        model.set_env(env)
         env.seed(TRAIN_SEED + SEED_STRIDE * cfg.seed + 100 * k)  # fresh episodes, not a replay of session 0
     elif cfg.algo in ("bc", "bc_ppo"):
-        model, bc_history = _clone(cfg, hp, env, out, progress_bar)
+        model, bc_history = _clone(cfg, hp, env, out)
         if cfg.algo == "bc":
             model.save(out / "bc_model.zip")
     else:
-        model = _new_model(cfg, hp, env, out)
+        model = _new_model(cfg, hp, env)
     model.set_logger(configure(str(out / "logs" / f"session_{k}"), ["csv", "tensorboard"]))
     rl_steps = 0 if cfg.algo == "bc" else cfg.timesteps
     learn_s = 0.0
@@ -416,15 +404,15 @@ def train(cfg: TrainConfig, out: os.PathLike, progress_bar: bool = True, resume:
         eval_env.close()
     else:
         learned = 0
-    _atomic_save(model.save, out / "final_model.zip")
+    atomic_save(model.save, out / "final_model.zip")
     if not (out / "best_model.zip").is_file():
-        _atomic_save(model.save, out / "best_model.zip")  # no evaluation ran: the final model
+        atomic_save(model.save, out / "best_model.zip")  # no evaluation ran: the final model
     env.close()
     model.logger.close()  # SB3 leaves progress.csv and the TensorBoard writer open otherwise
     previous = json.loads((out / "training_sessions.json").read_text()) if (out / "training_sessions.json").is_file() else []
     previous.append({"session": k, "start_timesteps": start_timesteps, "end_timesteps": int(model.num_timesteps),
                      "learn_s": learn_s, "fps": learned / learn_s if learn_s > 0 else None})
-    _write_json(out / "training_sessions.json", previous)
+    write_json(out / "training_sessions.json", previous)
     wall = prior_wall + time.perf_counter() - session["start"]
     bc = bc_history if bc_history is not None else (json.loads((out / "bc.json").read_text()) if (out / "bc.json").is_file() else None)
     bc_steps = bc["demo_steps"] if bc is not None else 0
@@ -440,7 +428,7 @@ def train(cfg: TrainConfig, out: os.PathLike, progress_bar: bool = True, resume:
         result["bc"] = {k: bc[k] for k in ("initial_val_loss", "demo_steps", "demo_episodes", "demo_success_rate",
                                          "collect_s", "fit_s")}
         result["bc"]["final_val_loss"] = bc["val_loss"][-1] if bc["val_loss"] else None
-    _write_json(out / "training.json", result)
+    write_json(out / "training.json", result)
     return result
 
 

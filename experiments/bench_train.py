@@ -15,7 +15,6 @@ import argparse
 import json
 import pathlib
 import sys
-import tempfile
 import time
 
 CASES = (("ppo", "central", "transport"), ("ppo", "shared", "transport"), ("ppo", "central", "track"),
@@ -31,11 +30,10 @@ def measure(algo: str, wrapper: str, task: str, steps: int, scenario: str) -> di
     hp = load_hyperparams(algo, task, wrapper)
     cfg = TrainConfig(algo, task, scenario, steps, 0, wrapper, "torque", hp)
     env = make_vec_env(cfg, hp["n_envs"], 0, None)
-    with tempfile.TemporaryDirectory() as tmp:
-        model = _new_model(cfg, hp, env, pathlib.Path(tmp))
-        tic = time.perf_counter()
-        model.learn(total_timesteps=steps)
-        seconds = time.perf_counter() - tic
+    model = _new_model(cfg, hp, env)
+    tic = time.perf_counter()
+    model.learn(total_timesteps=steps)
+    seconds = time.perf_counter() - tic
     env.close()
     fps = model.num_timesteps / seconds
     return {"algo": algo, "wrapper": wrapper, "task": task, "timesteps": int(model.num_timesteps), "seconds": seconds,

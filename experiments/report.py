@@ -19,7 +19,7 @@ plots with a line on how to read each:
   learned ``track`` policy.
 
 A plot whose inputs are missing or unreadable is left out with a note in the report; nothing
-here raises for a missing file. Every file is written atomically (``experiments.run.atomic_write``)
+here raises for a missing file. Every file is written atomically (``baselines.files.atomic_write``)
 and PNGs of an earlier report that are not drawn again are removed, so the report links exactly
 the files under ``plots/``.
 """
@@ -36,6 +36,8 @@ import re
 import time
 
 import numpy as np
+
+from baselines.files import atomic_write
 
 from .plots import ROBOT_COLOURS, draw_outline, draw_world, figure_module, frame_arena, object_outline, role_name
 
@@ -73,8 +75,6 @@ def write_report(exp, run_dir: pathlib.Path, rows: list[dict], results: dict[str
         results: unit id -> evaluation dict (the ``evals/*.json`` files).
         plots: draw the plots (else the report says they were not drawn and leaves ``plots/`` alone).
     """
-    from .run import atomic_write
-
     run_dir = pathlib.Path(run_dir)
     sections: list[Section] = []
     if plots:
@@ -84,7 +84,7 @@ def write_report(exp, run_dir: pathlib.Path, rows: list[dict], results: dict[str
                               ("Tracking error (track task)", _tracking)):
             section = Section(heading)
             try:
-                draw(exp, run_dir, rows, results, section, atomic_write)
+                draw(exp, run_dir, rows, results, section)
             except Exception as exc:  # a plot must never cost the run its report
                 section.notes.append(f"the plots could not be drawn ({type(exc).__name__}: {exc})")
             written.update(f.file for f in section.figures)
@@ -247,7 +247,7 @@ def _slug(text: str) -> str:
     return re.sub(r"[^A-Za-z0-9_-]+", "_", text)
 
 
-def _save(fig, plt, run_dir: pathlib.Path, name: str, atomic_write, dpi: int = 100) -> None:
+def _save(fig, plt, run_dir: pathlib.Path, name: str, dpi: int = 100) -> None:
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight")
     plt.close(fig)
@@ -285,7 +285,7 @@ def _unit(label: str, task: str, scenario: str, seed: int) -> str:
 
 
 # ---------------------------------------------------------------------- 1. learning curves
-def _learning_curves(exp, run_dir, rows, results, section: Section, atomic_write) -> None:
+def _learning_curves(exp, run_dir, rows, results, section: Section) -> None:
     from matplotlib.ticker import FuncFormatter
 
     learned = _learned(exp)
@@ -334,7 +334,7 @@ def _learning_curves(exp, run_dir, rows, results, section: Section, atomic_write
                          f"(mean over {_count(len(exp.training_seeds), 'training seed')}, band: min-max)", fontsize=10)
             fig.tight_layout()
             name = f"learning_{_slug(sc.label)}_{_slug(task)}.png"
-            _save(fig, plt, run_dir, name, atomic_write)
+            _save(fig, plt, run_dir, name)
             section.figures.append(Figure(
                 f"learning curves, {sc.label}, {task}", name,
                 "each line is the mean over training seeds of SB3's periodic evaluation during training "
@@ -369,7 +369,7 @@ def _band(ax, series: list[tuple[np.ndarray, np.ndarray]], colour: str, label: s
 
 
 # ---------------------------------------------------------------------- 2. success bars
-def _success_bars(exp, run_dir, rows, results, section: Section, atomic_write) -> None:
+def _success_bars(exp, run_dir, rows, results, section: Section) -> None:
     if not rows:
         section.notes.append("no summary rows (nothing evaluated)")
         return
@@ -400,7 +400,7 @@ def _success_bars(exp, run_dir, rows, results, section: Section, atomic_write) -
             if not group:
                 ax.text(0.5, 0.5, "not evaluated", ha="center", va="center", transform=ax.transAxes)
     fig.tight_layout()
-    _save(fig, plt, run_dir, "success_rates.png", atomic_write)
+    _save(fig, plt, run_dir, "success_rates.png")
     section.figures.append(Figure(
         "success rates", "success_rates.png",
         "one panel per scenario (rows) and task (columns); a bar is a policy's success rate over the evaluation "
@@ -433,7 +433,7 @@ def _world(exp, sc):
         env.close()
 
 
-def _trajectories(exp, run_dir, rows, results, section: Section, atomic_write) -> None:
+def _trajectories(exp, run_dir, rows, results, section: Section) -> None:
     expert = _fixed_label(exp, "expert")
     for sc in exp.scenarios:
         entries = []  # (label, trajectory, style)
@@ -495,7 +495,7 @@ def _trajectories(exp, run_dir, rows, results, section: Section, atomic_write) -
         frame_arena(ax, arena, f"{sc.label}: first evaluation episode (reset seed {sc.seeds[0]})")
         fig.tight_layout()
         name = f"trajectories_{_slug(sc.label)}.png"
-        _save(fig, plt, run_dir, name, atomic_write, dpi=110)
+        _save(fig, plt, run_dir, name, dpi=110)
         styles = [("the expert solid" if style == "-" else "the best learned policy (highest success rate, then "
                    "shortest mean episode time; its lowest training seed's model) dashed") for _, _, style, _ in entries]
         section.figures.append(Figure(
@@ -515,7 +515,7 @@ def _reached(traj: dict) -> bool:
 
 
 # ---------------------------------------------------------------------- 4. tracking
-def _tracking(exp, run_dir, rows, results, section: Section, atomic_write) -> None:
+def _tracking(exp, run_dir, rows, results, section: Section) -> None:
     if "track" not in exp.tasks:
         return  # no track task: no section
     expert = _fixed_label(exp, "expert")
@@ -555,7 +555,7 @@ def _tracking(exp, run_dir, rows, results, section: Section, atomic_write) -> No
         ax.set_title(f"{sc.label}: tracking error in the first evaluation episode (reset seed {sc.seeds[0]})", fontsize=10)
         fig.tight_layout()
         name = f"tracking_{_slug(sc.label)}.png"
-        _save(fig, plt, run_dir, name, atomic_write)
+        _save(fig, plt, run_dir, name)
         section.figures.append(Figure(
             f"tracking error, {sc.label}", name,
             "each robot's distance to its reference from the paper's planner at every step with a reference "

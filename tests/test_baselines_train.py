@@ -179,7 +179,7 @@ def test_tiny_run_writes_its_files_and_a_loadable_model(runs, name, tmp_path):
 
     # Training changed the weights: they are not those of a fresh model with the run's seed.
     env = T.make_vec_env(cfg, 1, 0, None)
-    assert not same_params(params(model), params(T._new_model(cfg, cfg.hyperparams, env, out)))
+    assert not same_params(params(model), params(T._new_model(cfg, cfg.hyperparams, env)))
 
     # Save and load give identical deterministic predictions.
     obs = probe_observations(cfg)
