@@ -177,8 +177,10 @@ def summarise(per_episode: list[dict]) -> dict:
 
 
 def evaluate(policy_name: str, scenario: str, episodes: int, seed: int, action_mode: str = "torque",
-             render: pathlib.Path | None = None, model: pathlib.Path | None = None, progress: bool = True) -> dict:
-    """Run ``episodes`` episodes and return the results dict (see the module docstring)."""
+             render: pathlib.Path | None = None, model: pathlib.Path | None = None, progress: bool = True,
+             trajectory: dict | None = None) -> dict:
+    """Run ``episodes`` episodes and return the results dict (see the module docstring). With
+    ``trajectory`` (a dict), the first episode's trajectory is recorded into it (``run_episode``)."""
     if policy_name not in POLICIES:
         raise UsageError(f"unknown policy {policy_name!r}; choose one of {', '.join(POLICIES)}")
     if seed < 0:
@@ -198,10 +200,10 @@ def evaluate(policy_name: str, scenario: str, episodes: int, seed: int, action_m
         raise UsageError(f"invalid scenario {scenario!r}: {str(exc).splitlines()[0]}") from None
     policy = make_policy(policy_name, env, seed, model)
     per_episode = []
-    bar = _progress(episodes, progress)
+    bar = progress_bar(episodes, progress and episodes >= 3, "episodes", "ep")
     for i in range(episodes):
         frames = [] if (render and i == 0) else None
-        per_episode.append(run_episode(env, policy, seed + i, frames))
+        per_episode.append(run_episode(env, policy, seed + i, frames, trajectory=trajectory if i == 0 else None))
         if frames is not None:
             import imageio.v3 as iio
 
@@ -219,21 +221,28 @@ def evaluate(policy_name: str, scenario: str, episodes: int, seed: int, action_m
 
 
 class _NoBar:
+    """What ``progress_bar`` returns when there is no bar: ``write`` prints the line."""
+
     def update(self, n):
         pass
+
+    def write(self, line: str) -> None:
+        print(line, flush=True)
 
     def close(self):
         pass
 
 
-def _progress(total: int, enabled: bool):
-    if not enabled or total < 3:
+def progress_bar(total: int, enabled: bool, desc: str, unit: str):
+    """A tqdm bar on stderr (``update``, ``write`` a line above it, ``close``), or, when not
+    ``enabled`` or without tqdm, an object with the same methods that only prints ``write``'s lines."""
+    if not enabled:
         return _NoBar()
     try:
         from tqdm import tqdm
     except ImportError:
         return _NoBar()
-    return tqdm(total=total, desc="episodes", unit="ep", file=sys.stderr)
+    return tqdm(total=total, desc=desc, unit=unit, file=sys.stderr)
 
 
 def format_table(results: dict) -> str:

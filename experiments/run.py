@@ -64,6 +64,7 @@ import time
 import numpy as np
 import yaml
 
+from baselines.files import atomic_write
 from envs.transport.scenario import BUILTIN_NAMES
 
 TOP_KEYS = {"name", "description", "action_mode", "scenarios", "tasks", "policies", "training_seeds", "evaluation"}
@@ -84,6 +85,7 @@ class Scenario:
     """Built-in name or absolute YAML path."""
     label: str
     seeds: tuple[int, ...]
+    """Consecutive evaluation reset seeds (the episodes of ``experiments.evaluate``)."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -288,17 +290,6 @@ def load_config(path: os.PathLike) -> Experiment:
 
 
 # ---------------------------------------------------------------------- files
-def atomic_write(path: pathlib.Path, data: str | bytes) -> None:
-    """Write ``data`` to ``path`` via a temporary file and a rename."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
-    with open(tmp, "wb") as fh:
-        fh.write(data.encode() if isinstance(data, str) else data)
-        fh.flush()
-        os.fsync(fh.fileno())
-    os.replace(tmp, path)
-
-
 def _npz_bytes(arrays: dict) -> bytes:
     buf = io.BytesIO()
     np.savez_compressed(buf, **arrays)
@@ -331,28 +322,23 @@ def _train_unit(unit: Unit, exp: Experiment, run_dir: pathlib.Path) -> str:
 
 
 def _eval_unit(unit: Unit, exp: Experiment, run_dir: pathlib.Path) -> str:
-    from envs import transport_v0
-
-    from .evaluate import make_policy, run_episode, summarise
+    from .evaluate import evaluate
 
     path = run_dir / "evals" / f"{unit.id}.json"
     if path.is_file():
         result = json.loads(path.read_text())
         return f"done earlier: success {result['success_rate']:.2f}"
     model = run_dir / "models" / unit.id / "final_model.zip" if unit.kind == "eval" and unit.depends else None
-    env = transport_v0.parallel_env(scenario=unit.scenario.spec, action_mode=exp.action_mode)
-    policy = make_policy(unit.policy.name, env, unit.scenario.seeds[0], model)
-    per_episode, trajectory = [], {}
-    for i, seed in enumerate(unit.scenario.seeds):
-        per_episode.append(run_episode(env, policy, seed, trajectory=trajectory if i == 0 else None))
-    env.close()
+    seeds, trajectory = unit.scenario.seeds, {}
+    evaluated = evaluate(unit.policy.name, unit.scenario.spec, len(seeds), seeds[0], exp.action_mode, model=model,
+                         progress=False, trajectory=trajectory)
     fixed = unit.policy.name in FIXED_POLICIES
     result = {"unit": unit.id, "policy": unit.policy.label, "algo": unit.policy.name,
               "wrapper": None if fixed else unit.policy.wrapper,
               "scenario": unit.scenario.label, "task": unit.task, "training_seed": unit.seed,
               "action_mode": exp.action_mode, "model": None if model is None else str(model.relative_to(run_dir))}
-    result.update(summarise(per_episode))
-    result["per_episode"] = per_episode
+    # the summary figures and per_episode, in evaluate's order; its own labels are replaced by the unit's
+    result.update({k: v for k, v in evaluated.items() if k not in ("policy", "scenario", "action_mode", "seed", "model", "task")})
     atomic_write(path.with_name(f"{unit.id}.traj.npz"), _npz_bytes(trajectory))
     atomic_write(path, json.dumps(result, indent=2, allow_nan=False))  # last: marks the unit done
     return f"success {result['success_rate']:.2f} over {result['episodes']} episodes, mean time {result['mean_episode_time_s']:.1f} s"
@@ -374,16 +360,14 @@ def _worker_init() -> None:
 
 
 def _run_units(units: list[Unit], exp: Experiment, run_dir: pathlib.Path, jobs: int, progress: bool) -> None:
-    bar = _progress(len(units), progress)
+    from .evaluate import progress_bar
+
+    bar = progress_bar(len(units), progress, "units", "unit")
     n = len(units)
 
     def report(k: int, unit: Unit, status: str, seconds: float) -> None:
-        line = f"[{k}/{n}] {unit.kind:<5} {unit.id}: {status} ({seconds:.1f} s)"
-        if bar is not None:
-            bar.write(line)
-            bar.update(1)
-        else:
-            print(line, flush=True)
+        bar.write(f"[{k}/{n}] {unit.kind:<5} {unit.id}: {status} ({seconds:.1f} s)")
+        bar.update(1)
 
     if jobs <= 1:
         for k, unit in enumerate(units, 1):
@@ -409,21 +393,11 @@ def _run_units(units: list[Unit], exp: Experiment, run_dir: pathlib.Path, jobs: 
                 for future in finished:
                     unit, tic = running.pop(future)
                     status = future.result()  # a unit's error stops the run (resume continues it)
-                    done.add(unit.id if unit.kind == "train" else f"eval:{unit.id}")
+                    if unit.kind == "train":
+                        done.add(unit.id)  # what evaluations wait for
                     k += 1
                     report(k, unit, status, time.perf_counter() - tic)
-    if bar is not None:
-        bar.close()
-
-
-def _progress(total: int, enabled: bool):
-    if not enabled:
-        return None
-    try:
-        from tqdm import tqdm
-    except ImportError:
-        return None
-    return tqdm(total=total, desc="units", unit="unit", file=sys.stderr)
+    bar.close()
 
 
 # ---------------------------------------------------------------------- results
