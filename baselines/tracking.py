@@ -22,7 +22,7 @@ from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
 from controllers.expert import ExpertParams, ExpertPolicy
-from controllers.kinematic import wrap_angle
+from envs.transport.angles import wrap_angle
 
 REFERENCE_FIELDS = ("ref_x", "ref_y", "ref_cos", "ref_sin", "ref_v", "ref_omega")
 """Appended to each agent's observation, in this order: the reference position in the robot

@@ -42,15 +42,16 @@ from typing import TYPE_CHECKING
 import numpy as np
 import shapely
 
+from envs.transport.angles import angle_between, wrap_angle
+
 if TYPE_CHECKING:
     from envs.transport.snapshot import Snapshot
 
 from .dynamic import AdaptiveISMC
-from .kinematic import kinematic_smc, wrap_angle
+from .kinematic import kinematic_smc
 from .planning import NoFormationError, NoPathError, assign_robots, plan_approach, plan_path, plan_transport, ranked_formations
 from .planning.approach import DEFAULT_APPROACH, ApproachParams
 from .planning.formation import PAPER_FORMATION, FormationParams
-from .planning.timing import angle_between
 from .planning.transport import DEFAULT_TRANSPORT, TransportParams
 from .presets import ControllerPreset, get_preset
 

@@ -24,9 +24,9 @@ import math
 import numpy as np
 
 from controllers.fuzzy import FuzzyGainParams, fuzzy_gain
+from envs.transport.angles import wrap_angle
 from envs.transport.params import PAPER_ROBOT
 
-_TWO_PI = 2.0 * np.pi
 
 
 @dataclasses.dataclass(frozen=True)
@@ -77,11 +77,6 @@ class KinematicParams:
             value = getattr(self, name)
             if value is not None and not isinstance(value, FuzzyGainParams):
                 raise ValueError(f"KinematicParams.{name} must be FuzzyGainParams or None, got {value!r}")
-
-
-def wrap_angle(angle: np.ndarray) -> np.ndarray:
-    """Wrap angles [rad] to (-pi, pi]."""
-    return np.pi - np.mod(np.pi - angle, _TWO_PI)
 
 
 def _as_poses(pose: np.ndarray, ref_pose: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -38,7 +38,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from controllers.dynamic import AdaptiveISMC
-from controllers.kinematic import kinematic_smc, tracking_error, wrap_angle
+from controllers.kinematic import kinematic_smc, tracking_error
+from envs.transport.angles import wrap_angle
 from controllers.presets import PRESETS, ControllerPreset
 from envs.transport.params import PAPER_ROBOT, RobotParams
 from envs.unicycle import Disturbance, UnicyclePlant

@@ -5,7 +5,8 @@ import dataclasses
 import numpy as np
 import pytest
 
-from controllers.kinematic import KinematicParams, kinematic_smc, switching_functions, tracking_error, wrap_angle
+from controllers.kinematic import KinematicParams, kinematic_smc, switching_functions, tracking_error
+from envs.transport.angles import wrap_angle
 from controllers.presets import PAPER, TUNED
 from envs.unicycle import integrate_unicycle
 from experiments.reproduce_paper import simulate_tracking
@@ -46,8 +47,6 @@ def test_tracking_error_by_hand():
     # is 1 m behind and 2 m to the left, heading error 2 pi - 0.1 wraps to -0.1.
     np.testing.assert_allclose(err, [[1.0, 0.0, 0.1], [-1.0, 2.0, -0.1]], atol=1e-12)
     np.testing.assert_allclose(tracking_error(pose[1], ref[1]), err[1], atol=0)
-    assert wrap_angle(np.array([np.pi, -np.pi, 3 * np.pi]))[0] == pytest.approx(np.pi)
-    assert np.all(wrap_angle(np.array([-np.pi, 3 * np.pi])) == pytest.approx(np.pi))
 
 
 def test_error_dynamics_match_finite_differences():

@@ -33,7 +33,9 @@ from envs.transport.params import PAPER_ROBOT
 
 from .geometry import Circle, FreeSpace
 from .theta_star import NoPathError, search
-from .timing import trapezoid, wrap_angle
+from envs.transport.angles import wrap_angle
+
+from .timing import trapezoid
 
 
 @dataclasses.dataclass(frozen=True)

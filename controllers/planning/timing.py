@@ -1,18 +1,8 @@
-"""Time-scaling helpers shared by the approach and transport references."""
+"""Time scaling shared by the approach and transport references: the trapezoidal profile."""
 
 from __future__ import annotations
 
 import math
-
-
-def angle_between(a, b) -> float:
-    """Unsigned angle between two non-zero 2-vectors [rad], in [0, pi]."""
-    return math.acos(max(-1.0, min(1.0, float(a @ b) / float(math.hypot(*a) * math.hypot(*b)))))
-
-
-def wrap_angle(angle: float) -> float:
-    """Angle [rad] wrapped to [-pi, pi)."""
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 
 def trapezoid(distance: float, peak: float, accel: float, t: float = 0.0) -> tuple[float, float, float, float]:

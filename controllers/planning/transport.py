@@ -38,12 +38,12 @@ import numpy as np
 import shapely
 import shapely.affinity
 
+from envs.transport.angles import angle_between, wrap_angle
 from envs.transport.params import PAPER_ROBOT
 
 from .formation import ccw_vertices
 from .geometry import Circle, FreeSpace, inflate, obstacle_distance, parse_obstacle
 from .theta_star import NoPathError, search, shortcut
-from .timing import angle_between
 
 
 @dataclasses.dataclass(frozen=True)
@@ -171,7 +171,7 @@ def _turn_length(theta: float, b_max: float, params: TransportParams) -> tuple[f
 def _turns(path: np.ndarray) -> np.ndarray:
     seg = np.diff(path, axis=0)
     headings = np.arctan2(seg[:, 1], seg[:, 0])
-    return (np.diff(headings) + math.pi) % (2 * math.pi) - math.pi
+    return wrap_angle(np.diff(headings))
 
 
 def merge_corners(path: np.ndarray, space: FreeSpace, b_max: float, params: TransportParams) -> np.ndarray:

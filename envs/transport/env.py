@@ -12,6 +12,7 @@ from gymnasium import spaces
 from gymnasium.utils import EzPickle, seeding
 from pettingzoo import ParallelEnv
 
+from .angles import wrap_angle
 from .observation import ObservationParams, RangeSensor, agent_layout, perimeter_points, state_layout
 from .params import PAPER_ROBOT, RobotParams
 from .scenario import Scenario, load_scenario, random_scenario
@@ -432,7 +433,7 @@ class TransportEnv(ParallelEnv, EzPickle):
         if self.world is None:
             raise RuntimeError("snapshot() called before reset()")
         poses = self._poses.copy()
-        poses[:, 2] = np.arctan2(self._cos_sin[1], self._cos_sin[0])
+        poses[:, 2] = wrap_angle(np.arctan2(self._cos_sin[1], self._cos_sin[0]))
         sc = self.scenario
         return Snapshot(
             time=self._steps * self.physics.control_dt, step=self._steps, control_dt=self.physics.control_dt,
