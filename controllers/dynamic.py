@@ -23,7 +23,7 @@ import math
 
 import numpy as np
 
-from envs.transport.params import PAPER_ROBOT, RobotParams
+from envs.transport.params import RobotParams
 
 
 @dataclasses.dataclass(frozen=True)
@@ -71,6 +71,9 @@ def inverse_input_matrix(robot: RobotParams) -> np.ndarray:
 class AdaptiveISMC:
     """Adaptive integral sliding-mode torque controller for ``n_robots`` robots (Eqs. 37-44).
 
+    ``robot`` (required, keyword-only) gives the plant constants of A^-1 (Eq. 39) and the
+    torque limit ``tau_max``: pass the env's ``snapshot().robot_params``.
+
     State per robot: the integral of e_V [m, rad], c_hat, the previous V_d and the filtered
     dV_d/dt. ``reset()`` clears it. Example::
 
@@ -79,7 +82,7 @@ class AdaptiveISMC:
         tau = ctrl.step(V_d, V, 0.1)   # (3, 2) [N m], column 0 right wheel, column 1 left wheel
     """
 
-    def __init__(self, params: DynamicParams, robot: RobotParams = PAPER_ROBOT, n_robots: int = 1) -> None:
+    def __init__(self, params: DynamicParams, *, robot: RobotParams, n_robots: int = 1) -> None:
         if not isinstance(params, DynamicParams):
             raise ValueError(f"params must be DynamicParams, got {type(params).__name__}")
         if not isinstance(robot, RobotParams):
@@ -107,10 +110,6 @@ class AdaptiveISMC:
         self.vdot_d[:] = 0.0
         self._prev_v_d[:] = 0.0
         self._started = False
-
-    def sliding_surface(self, v_error: np.ndarray) -> np.ndarray:
-        """s = e_V + eta * integral (Eq. 38) for the current integral, (N, 2) [m/s, rad/s]."""
-        return v_error + self.params.eta * self.integral
 
     def step(self, v_desired: np.ndarray, velocity: np.ndarray, dt: float) -> np.ndarray:
         """Wheel torques (N, 2) [N m] for one control period of length dt [s] (Eq. 41).

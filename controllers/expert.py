@@ -2,22 +2,25 @@
 
 Phases (``ExpertPolicy.phase``), after Dai, Qian, Lee (2018) Section 3:
 
-1. ``"calculate"`` (Section 3.1): plan the object's route to the goal and take the direction of
-   its first leg; list the feasible formations of the paper's construction (Eqs. 4-25,
-   ``ranked_formations``, on the object and, for a concave one, on its convex hull) and rank
-   them by a cost (``ExpertPolicy._formation_cost``); for the first that plans, assign the
-   robots by least total path length with the leader pinned (``assign_robots``), plan the rigid
-   formation's transport reference (Section 3.3, ``plan_transport`` with a lead-in leg along its
-   push direction, or a re-orienting stage) and the robots' timed, mutually collision-free
-   Theta* approaches to the proper points (Section 3.2, ``plan_approach``), ending facing the
-   transport reference's initial headings. docs/expert.md says why each addition is there.
+1. ``"calculate"`` (Section 3.1, with the plans of 3.2 and 3.3): ``make_plan`` of
+   ``controllers.planning.strategy``, a pure function of the snapshot: plan the object's route to
+   the goal and take the direction of its first leg; list the feasible formations of the paper's
+   construction (Eqs. 4-25, ``ranked_formations``, on the object and, for a concave one, on its
+   convex hull) and rank them by a cost (``strategy.formation_cost``); for the first that plans,
+   assign the robots by least total path length with the leader pinned (``assign_robots``), plan
+   the rigid formation's transport reference (Section 3.3, ``strategy.plan_formation_transport``:
+   ``plan_transport`` with a lead-in leg along its push direction, or a re-orienting stage) and
+   the robots' timed, mutually collision-free Theta* approaches to the proper points (Section
+   3.2, ``plan_approach``), ending facing the transport reference's initial headings.
+   docs/expert.md says why each addition is there.
 2. ``"approach"``: track the approach references.
 3. ``"transport"``: track the formation's transport reference until the env reports success.
 4. ``"backoff"``: when nothing could be planned, robots next to the object back away from it,
    then ``"calculate"`` again.
 
 Each phase's per-robot reference rows (x, y, theta, v, omega, vdot) go through the kinematic
-sliding-mode controller (Eqs. 26-36) to (v, omega); in torque mode the adaptive integral
+sliding-mode controller (Eqs. 26-36), saturated at the snapshot's ``robot_params.v_max`` /
+``omega_max``, to (v, omega); in torque mode the adaptive integral
 sliding-mode controller (Eqs. 37-44) turns them into wheel torques. Planning runs only at phase
 changes; a control step costs well under 1 ms (``experiments/bench_expert.py``).
 
@@ -42,19 +45,18 @@ from typing import TYPE_CHECKING
 import numpy as np
 import shapely
 
-from envs.transport.angles import angle_between, wrap_angle
+from envs.transport.angles import wrap_angle
 
 if TYPE_CHECKING:
     from envs.transport.snapshot import Snapshot
 
 from .dynamic import AdaptiveISMC
 from .kinematic import kinematic_smc
-from .planning import NoFormationError, NoPathError, assign_robots, plan_approach, plan_path, plan_transport, ranked_formations
-from .planning.approach import DEFAULT_APPROACH, ApproachParams
-from .planning.formation import PAPER_FORMATION, FormationParams
-from .planning.transport import DEFAULT_TRANSPORT, TransportParams
+from .planning import NoFormationError, NoPathError
+from .planning.strategy import DEFAULT_STRATEGY, Plan, PlanningError, StrategyParams, make_plan
 from .presets import ControllerPreset, get_preset
 
+__all__ = ["ExpertParams", "ExpertPolicy", "Plan", "PlanningError"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -63,14 +65,9 @@ class ExpertParams:
 
     preset: str = "tuned"
     """Controller preset (``controllers.presets``): ``"tuned"`` or ``"paper"``."""
-    formation: FormationParams = PAPER_FORMATION
-    """Proper-point construction (k, delta, margins)."""
-    approach: ApproachParams = DEFAULT_APPROACH
-    """Approach reference limits and margins."""
-    transport: TransportParams = DEFAULT_TRANSPORT
-    """Transport reference limits and margins."""
-    resolution: float = 0.05
-    """Planning grid cell [m]."""
+    strategy: StrategyParams = DEFAULT_STRATEGY
+    """The planning strategy's knobs (grid, formation, approach, transport, formation costs,
+    re-orienting stages): ``controllers.planning.strategy``."""
     settle_time: float = 1.0
     """Extra time after the approach reference ends before transport starts [s]."""
     arrival_tolerance: float = 0.03
@@ -102,78 +99,17 @@ class ExpertParams:
     can take a second when every candidate fails; a hopeless state is not re-planned every 2 s)."""
     backoff_speed: float = 0.5
     """Back-off speed as a fraction of v_max [-]."""
-    stage_turns: tuple[float, ...] = (math.radians(90.0), math.radians(60.0), math.radians(35.0))
-    """Turns tried, in order, for a re-orienting stage when no formation can go for the goal [rad]."""
-    stage_leg: float = 1.0
-    """Length of each straight leg of a re-orienting stage (lead-in, exit) [m]."""
-    walk_cost: float = 0.3
-    """Weight of the robots' distance to a formation's proper points against its misalignment
-    when choosing among formations [rad/m]."""
-    push_cost: float = 1.0
-    """Cost of a formation per unit of (1 - the smallest cosine between u and a follower's
-    contact normal) [rad]."""
-    retry_cost: float = 0.6
-    """Cost added to a formation per earlier transport failure of it this episode [rad]."""
-    max_candidates: int = 12
-    """Formations tried, best first, until one has transport and approach plans."""
-    straight_push_angle: float = math.radians(25.0)
-    """Largest angle between u and the goal direction at which the followers may push straight
-    for the goal when a lead-in leg along u is blocked [rad] (inside the robot-object friction
-    cone, atan 0.5 = 26.6 deg)."""
 
     def __post_init__(self) -> None:
         get_preset(self.preset)  # validates the name
-        if not (isinstance(self.max_candidates, int) and self.max_candidates >= 1):
-            raise ValueError(f"ExpertParams.max_candidates must be an integer >= 1, got {self.max_candidates!r}")
-        if not (self.stage_turns and all(isinstance(t, (int, float)) and 0 < t <= math.pi for t in self.stage_turns)):
-            raise ValueError(f"ExpertParams.stage_turns must be a non-empty tuple of angles in (0, pi] [rad], got {self.stage_turns!r}")
-        for name in ("resolution", "settle_time", "arrival_tolerance", "approach_timeout", "contact_timeout", "stuck_distance",
-                     "drift_distance", "drift_angle", "seek_rate", "seek_max", "walk_cost", "push_cost", "retry_cost", "overtime", "backoff_time", "backoff_max", "backoff_speed", "straight_push_angle"):
+        if not isinstance(self.strategy, StrategyParams):
+            raise ValueError(f"ExpertParams.strategy must be StrategyParams, got {self.strategy!r}")
+        for name in ("settle_time", "arrival_tolerance", "approach_timeout", "contact_timeout", "stuck_distance",
+                     "drift_distance", "drift_angle", "seek_rate", "seek_max", "overtime", "backoff_time", "backoff_max",
+                     "backoff_speed"):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise ValueError(f"ExpertParams.{name} must be finite and > 0, got {value!r}")
-
-
-class PlanningError(RuntimeError):
-    """No formation, approach or transport plan could be made from the current state."""
-
-
-@dataclasses.dataclass(frozen=True)
-class Plan:
-    """The output of the calculate phase, kept for plots and debugging."""
-
-    proper_points: np.ndarray
-    """(3, 2) proper points in robot order (robot i's point is row i) [m]."""
-    kind: str
-    """Formation kind: ``same_edge``, ``different_edges`` or ``notch``."""
-    direction: np.ndarray
-    """(2,) unit transport direction u of the first leg."""
-    approach: object
-    """``controllers.planning.ApproachPlan``."""
-    transport: object
-    """``controllers.planning.TransportReference``."""
-    final: bool = True
-    """Whether the transport reference ends at the goal (else it is a re-orienting stage)."""
-    key: tuple = ()
-    """The formation's identity relative to the object (see ``ExpertPolicy._formation_key``)."""
-
-
-def _close_in(formation, vertices: np.ndarray, R: float, reach: float = 0.3):
-    """A formation built on the object's convex hull, with each follower moved along u until its
-    disc touches the object itself (a follower bridging a concavity would otherwise start up
-    to the concavity's depth short of it, and the object would lag its reference by as much).
-    None if a follower would have to move more than ``reach`` [m]."""
-    body = shapely.Polygon(vertices).buffer(R, quad_segs=32)
-    u = np.asarray(formation.direction, dtype=float)
-    moved = []
-    for q in formation.followers:
-        ray = shapely.LineString([q, q + reach * u])
-        hit = shapely.intersection(ray, body)
-        if hit.is_empty:
-            return None
-        t = min(float(np.hypot(*(np.asarray(c) - q))) for c in shapely.get_coordinates(hit))
-        moved.append(q + max(t - 1e-4, 0.0) * u)
-    return dataclasses.replace(formation, followers=np.array(moved))
 
 
 class ExpertPolicy:
@@ -279,7 +215,8 @@ class ExpertPolicy:
         if rows is None:
             v, w = self.backoff_command(snap)
         else:
-            v, w = kinematic_smc(snap.robot_poses, rows[:, :3], rows[:, 3], rows[:, 4], rows[:, 5], self.preset.kinematic)
+            v, w = kinematic_smc(snap.robot_poses, rows[:, :3], rows[:, 3], rows[:, 4], rows[:, 5], self.preset.kinematic,
+                                 v_max=rp.v_max, omega_max=rp.omega_max)
         self.log.append({"time": snap.time, "phase": self.phase, "poses": snap.robot_poses.copy(),
                          "velocities": snap.robot_velocities.copy(), "object_pose": snap.object_pose.copy(),
                          "reference": None if rows is None else rows.copy(), "command": np.column_stack([v, w])})
@@ -368,133 +305,11 @@ class ExpertPolicy:
             return
         self._plan_failures = 0
         self.plans.append(plan)
+        self._roles = list(plan.roles)
         self._followers = [i for i in range(3) if self._roles[i] != 0]
         self._start("approach", snap)
 
-    def _plan_transport(self, formation, vertices, goal, obstacles, snap: Snapshot):
-        """``(reference, final)``: the formation's transport reference (rows in the formation's
-        point order) and whether it ends at the goal.
-
-        Tried in turn: to the goal with a lead-in leg along u when the goal lies off u; straight
-        for the goal when u is within ``straight_push_angle`` of it; else a stage that leads in
-        along u and turns toward the goal by at most ``stage_turns`` (then the expert re-plans
-        from where the stage ends, with the object turned by that much).
-        """
-        p, rp = self.params, snap.robot_params
-        rest = (obstacles, snap.arena, rp.radius, rp.v_max, rp.omega_max, p.resolution, p.transport)
-        u = np.asarray(formation.direction, dtype=float)
-        try:
-            return plan_transport(formation.points, vertices, goal, *rest, lead_in=u), True
-        except NoPathError as err:
-            first = err
-        centroid = snap.object_pose[:2]
-        to_goal = goal - centroid
-        if float(u @ to_goal) >= math.cos(p.straight_push_angle) * float(np.hypot(*to_goal)):
-            try:
-                return plan_transport(formation.points, vertices, goal, *rest), True
-            except NoPathError:
-                pass
-        side = 1.0 if u[0] * to_goal[1] - u[1] * to_goal[0] >= 0 else -1.0
-        misalign = angle_between(u, to_goal)
-        for turn in p.stage_turns:
-            phi = side * min(turn, misalign)
-            leg = p.stage_leg
-            exit_dir = np.array([math.cos(phi) * u[0] - math.sin(phi) * u[1], math.sin(phi) * u[0] + math.cos(phi) * u[1]])
-            stage_goal = centroid + leg * u + leg * exit_dir
-            try:
-                return plan_transport(formation.points, vertices, stage_goal, *rest, lead_in=u), False
-            except NoPathError:
-                continue
-        raise first
-
-    @staticmethod
-    def _formation_key(formation, snap: Snapshot) -> tuple:
-        """The formation's kind and its followers' points in the object's body frame, rounded to
-        2 cm: the same formation relative to the object, wherever the object now is."""
-        x, y, phi = snap.object_pose
-        c, s = math.cos(phi), math.sin(phi)
-        rel = formation.followers - np.array([x, y])
-        body = np.column_stack([c * rel[:, 0] + s * rel[:, 1], -s * rel[:, 0] + c * rel[:, 1]])
-        return (formation.kind, *sorted(tuple(np.round(p / 0.02).astype(int)) for p in body))
-
-    def _formation_cost(self, formation, direction: np.ndarray, snap: Snapshot) -> float:
-        """Angle between u and the wanted direction [rad], plus ``walk_cost`` times the robots'
-        straight-line distance to the proper points [m] (leader pinned, followers either way),
-        plus ``retry_cost`` per earlier transport failure of the same formation: a formation
-        next to where the robots stand wins over a slightly better aligned one across the
-        object, and one that keeps failing gives way."""
-        u = formation.direction
-        angle = angle_between(u, direction)
-        pts, positions = formation.points, snap.robot_poses[:, :2]
-        leader = float(np.hypot(*(positions[0] - pts[0])))
-        followers = min(float(np.hypot(*(positions[1] - pts[a])) + np.hypot(*(positions[2] - pts[b])))
-                        for a, b in ((1, 2), (2, 1)))
-        failures = self._failures.get(self._formation_key(formation, snap), 0)
-        # How squarely the followers push: the smallest cosine between u and a follower's contact
-        # normal (1 on one edge; a follower far off u slides along its edge and the object
-        # squeezes out between the two).
-        body = shapely.Polygon(snap.object_vertices)
-        nearest = shapely.get_coordinates(shapely.shortest_line(shapely.points(formation.followers), body))[1::2]
-        normals = nearest - formation.followers
-        square = float(np.min(normals @ u / np.maximum(np.hypot(*normals.T), 1e-12)))
-        p = self.params
-        return (angle + p.walk_cost * (leader + followers) + p.retry_cost * failures
-                + p.push_cost * (1.0 - square))
-
     def _make_plan(self, snap: Snapshot) -> Plan:
-        p = self.params
-        rp = snap.robot_params
-        R = rp.radius
-        obstacles = snap.obstacle_dicts()
-        vertices = np.asarray(snap.object_vertices)
-        centroid = snap.object_pose[:2]
-        goal = snap.goal
-        to_goal = goal - centroid
-        if np.hypot(*to_goal) < 1e-9:
-            raise PlanningError("the object is at the goal")
-        # The wanted direction: the first leg of the object's route, planned with the footprint's
-        # size (object circumradius + a robot diameter) as clearance; straight to the goal if
-        # that fails (plan_transport makes the exact check).
-        rho = float(np.max(np.hypot(*(vertices - centroid).T))) + 2 * R
-        try:
-            route = plan_path(centroid, goal, obstacles, clearance=rho, arena=snap.arena, resolution=p.resolution)
-            direction = route[1] - route[0]
-        except NoPathError:
-            direction = to_goal
-        # Candidates of the paper's construction on the object, then (for a concave object) on its
-        # convex hull: followers that bridge a concavity push on the corners beside it.
-        f = p.formation
-        ranked, last = [], None
-        hull = np.asarray(shapely.Polygon(vertices).convex_hull.exterior.coords[:-1])
-        for outline in (vertices, hull) if len(hull) < len(vertices) else (vertices,):
-            try:
-                found = ranked_formations(outline, R, direction, obstacles=obstacles, arena=snap.arena, k=f.k,
-                                          delta=f.delta, min_push=f.min_push, obstacle_margin=f.obstacle_margin,
-                                          k_min=f.k_min)
-            except NoFormationError as err:
-                last = err
-                continue
-            if outline is hull:
-                found = [g for g in (_close_in(h, vertices, R) for h in found) if g is not None]
-            ranked += found
-        if not ranked:
-            raise last if last is not None else PlanningError("no formation survived closing in on the object")
-        ranked.sort(key=lambda f: self._formation_cost(f, direction, snap))
-        errors = []
-        for formation in ranked[:p.max_candidates]:
-            try:
-                transport, final = self._plan_transport(formation, vertices, goal, obstacles, snap)
-                perm = assign_robots(snap.robot_poses, formation.points, obstacles, snap.arena, vertices, R,
-                                     pin_leader=True, resolution=p.resolution)
-                points = formation.points[list(perm)]
-                rows = transport.rows[:, list(perm)]  # the reference in robot order
-                transport = dataclasses.replace(transport, rows=rows)
-                approach = plan_approach(snap.robot_poses, points, transport.initial_headings, vertices, obstacles,
-                                         snap.arena, R, rp.v_max, rp.omega_max, p.resolution, p.approach)
-            except NoPathError as err:
-                errors.append(str(err))
-                continue
-            self._roles = list(perm)
-            return Plan(points, formation.kind, formation.direction, approach, transport, final,
-                        self._formation_key(formation, snap))
-        raise PlanningError("; ".join(errors[:3]))
+        """``controllers.planning.strategy.make_plan`` with this policy's strategy and the
+        episode's formation failures (one hook, which ``experiments/bench_expert.py`` times)."""
+        return make_plan(snap, self.params.strategy, self._failures)

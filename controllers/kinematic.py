@@ -25,15 +25,15 @@ import numpy as np
 
 from controllers.fuzzy import FuzzyGainParams, fuzzy_gain
 from envs.transport.angles import wrap_angle
-from envs.transport.params import PAPER_ROBOT
-
 
 
 @dataclasses.dataclass(frozen=True)
 class KinematicParams:
-    """Gains and limits of the kinematic sliding-mode controller (Eqs. 31-34).
+    """Gains of the kinematic sliding-mode controller (Eqs. 31-34).
 
-    Defaults are the paper's Section 5 values (k = 1e-4, eps = 1e-3, sgn, fixed gains).
+    Defaults are the paper's Section 5 values (k = 1e-4, eps = 1e-3, sgn, fixed gains). The
+    speed limits are the robot's (``RobotParams.v_max`` / ``omega_max``), passed to
+    ``kinematic_smc`` by the caller, not part of the gains.
     """
 
     reaching_gain_s1: float = 1e-4
@@ -56,13 +56,9 @@ class KinematicParams:
     """k_0 in alpha = arctan(k_0 v_w y_E) [s/m^2]; 1 is the paper's Eq. 31."""
     denominator_floor: float = 0.1
     """Smallest |1 + x_E d(alpha)/d(y_E)| used in Eq. 34's omega, sign kept [-]."""
-    v_max: float = PAPER_ROBOT.v_max
-    """Saturation of |v| [m/s] (paper Section 5)."""
-    omega_max: float = PAPER_ROBOT.omega_max
-    """Saturation of |omega| [rad/s] (paper Section 5)."""
 
     def __post_init__(self) -> None:
-        positive = ("reaching_gain_s1", "reaching_gain_s2", "lateral_gain", "denominator_floor", "v_max", "omega_max")
+        positive = ("reaching_gain_s1", "reaching_gain_s2", "lateral_gain", "denominator_floor")
         non_negative = ("switching_gain_s1", "switching_gain_s2", "boundary_layer_s1", "boundary_layer_s2")
         for name in positive + non_negative:
             value = getattr(self, name)
@@ -126,16 +122,23 @@ def kinematic_smc(
     omega_ref: np.ndarray,
     vdot_ref: np.ndarray,
     params: KinematicParams,
+    *,
+    v_max: float,
+    omega_max: float,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Velocity command (v [m/s], omega [rad/s]) of the kinematic sliding-mode law (Eq. 34).
 
     pose, ref_pose: (N, 3) or (3,) poses (x [m], y [m], theta [rad]); v_ref [m/s],
     omega_ref [rad/s], vdot_ref [m/s^2]: the reference speeds and acceleration, (N,) or scalar.
-    omega is computed first, with the denominator 1 + x_E d(alpha)/d(y_E) held at least
-    ``denominator_floor`` in magnitude with its sign kept, and saturated at ``omega_max``; v
-    uses that saturated omega and is saturated at ``v_max``. Outputs have shape (N,) (or are
-    0-d arrays for a single (3,) pose).
+    v_max [m/s], omega_max [rad/s]: the robot's speed limits (``RobotParams.v_max`` /
+    ``omega_max``), > 0. omega is computed first, with the denominator 1 + x_E d(alpha)/d(y_E)
+    held at least ``denominator_floor`` in magnitude with its sign kept, and saturated at
+    ``omega_max``; v uses that saturated omega and is saturated at ``v_max``. Outputs have
+    shape (N,) (or are 0-d arrays for a single (3,) pose).
     """
+    for name, limit in (("v_max", v_max), ("omega_max", omega_max)):
+        if not (isinstance(limit, (int, float)) and math.isfinite(limit) and limit > 0):
+            raise ValueError(f"kinematic_smc: {name} must be a finite number > 0, got {limit!r}")
     x_e, y_e, theta_e = _error_components(pose, ref_pose)
     kv = params.lateral_gain * np.asarray(v_ref, dtype=float)
     arg = kv * y_e
@@ -158,14 +161,14 @@ def kinematic_smc(
         + switching_term(s2, eps2, params.boundary_layer_s2)
         + params.reaching_gain_s2 * s2
     ) / denom
-    omega = np.clip(omega, -params.omega_max, params.omega_max)
+    omega = np.clip(omega, -omega_max, omega_max)
     v = (
         v_ref * np.cos(theta_e)
         + omega * y_e
         + switching_term(s1, eps1, params.boundary_layer_s1)
         + params.reaching_gain_s1 * s1
     )
-    v = np.clip(v, -params.v_max, params.v_max)
+    v = np.clip(v, -v_max, v_max)
     return v, omega
 
 

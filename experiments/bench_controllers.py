@@ -16,6 +16,7 @@ import numpy as np
 from controllers.dynamic import AdaptiveISMC
 from controllers.kinematic import kinematic_smc
 from controllers.presets import PRESETS
+from envs.transport.params import PAPER_ROBOT
 
 
 def best_time_per_call(fn, steps: int, repeats: int = 5) -> float:
@@ -39,8 +40,9 @@ def main() -> None:
     v_ref, omega_ref, vdot_ref = np.full(3, 0.05), np.zeros(3), np.zeros(3)
     v_d, vel = rng.uniform(-0.05, 0.05, (3, 2)), rng.uniform(-0.05, 0.05, (3, 2))
     for preset in PRESETS.values():
-        ctrl = AdaptiveISMC(preset.dynamic, n_robots=3)
-        t_kin = best_time_per_call(lambda: kinematic_smc(pose, ref, v_ref, omega_ref, vdot_ref, preset.kinematic), args.steps)
+        ctrl = AdaptiveISMC(preset.dynamic, robot=PAPER_ROBOT, n_robots=3)
+        t_kin = best_time_per_call(lambda: kinematic_smc(pose, ref, v_ref, omega_ref, vdot_ref, preset.kinematic,
+                                                                       v_max=PAPER_ROBOT.v_max, omega_max=PAPER_ROBOT.omega_max), args.steps)
         t_dyn = best_time_per_call(lambda: ctrl.step(v_d, vel, 0.1), args.steps)
         print(f"{preset.name:6s} N=3  kinematic_smc {t_kin * 1e6:6.1f} us   AdaptiveISMC.step {t_dyn * 1e6:6.1f} us")
 

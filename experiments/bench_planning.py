@@ -21,7 +21,7 @@ import time
 import numpy as np
 
 from controllers.planning.geometry import FreeSpace
-from controllers.planning.random_maps import BENCH_MAPS, RandomMapParams, random_map
+from benchmarks.random_maps import BENCH_MAPS, RandomMapParams, random_map
 from controllers.planning.theta_star import NoPathError, search
 from controllers.planning.visibility import visibility_shortest_path
 
@@ -84,7 +84,7 @@ def pipeline(n_scenarios: int, seed: int) -> None:
     for _ in range(n_scenarios):
         sc = random_scenario(rng, robot_radius=R)
         V = np.asarray(sc.object_vertices, dtype=float)
-        obstacles = sc.obstacle_dicts()
+        obstacles = sc.obstacles
         starts = np.asarray(sc.robots, dtype=float)
         goal = np.asarray(sc.goal, dtype=float)
         t0 = time.perf_counter()
@@ -92,8 +92,8 @@ def pipeline(n_scenarios: int, seed: int) -> None:
             f = proper_points(V, R, goal - np.asarray(shapely.Polygon(V).centroid.coords[0]),
                               obstacles=obstacles, arena=sc.arena)
             pts = f.points[list(assign_robots(starts, f.points, obstacles, sc.arena, V, R))]
-            ref = plan_transport(pts, V, goal, obstacles, sc.arena)
-            plan_approach(starts, pts, ref.initial_headings, V, obstacles, sc.arena)
+            ref = plan_transport(pts, V, goal, obstacles, sc.arena, R, PAPER_ROBOT.v_max, PAPER_ROBOT.omega_max)
+            plan_approach(starts, pts, ref.initial_headings, V, obstacles, sc.arena, R, PAPER_ROBOT.v_max, PAPER_ROBOT.omega_max)
             outcomes[f"ok: {f.kind}, transport {'straight' if len(ref.path) == 2 else 'with turns'}"] += 1
         except ValueError as err:  # NoFormationError and NoPathError are ValueErrors
             outcomes[f"{type(err).__name__}: {str(err)[:70]}"] += 1
@@ -118,6 +118,7 @@ def plot(path: str, seed: int) -> None:
 
     from controllers.planning import assign_robots, plan_transport, proper_points
     from envs.transport.params import PAPER_ROBOT
+    from envs.transport.scenario import CircleObstacle
 
     fig, axes = plt.subplots(1, 3, figsize=(15, 5.2))
     obstacles, start, goal = random_map(np.random.default_rng(seed), BENCH_MAPS)
@@ -139,12 +140,12 @@ def plot(path: str, seed: int) -> None:
     for ax, name in zip(axes[1:], ("paper_convex", "paper_concave")):
         sc = yaml.safe_load((scen_dir / f"{name}.yaml").read_text())
         V = np.asarray(sc["object"]["vertices"], dtype=float)
-        obs = sc.get("obstacles") or []
+        obs = [CircleObstacle(tuple(o["center"]), o["radius"]) for o in sc.get("obstacles") or []]
         starts = np.asarray(sc["robots"], dtype=float)
         c0 = np.asarray(shapely.Polygon(V).centroid.coords[0])
         f = proper_points(V, R, np.asarray(sc["goal"]) - c0, obstacles=obs, arena=sc["arena"])
         pts = f.points[list(assign_robots(starts, f.points, obs, sc["arena"], V, R))]
-        ref = plan_transport(pts, V, sc["goal"], obs, sc["arena"])
+        ref = plan_transport(pts, V, sc["goal"], obs, sc["arena"], R, PAPER_ROBOT.v_max, PAPER_ROBOT.omega_max)
         ax.fill(*np.vstack([V, V[:1]]).T, alpha=0.3, color="tab:brown")
         for i, (p, s0) in enumerate(zip(pts, starts)):
             ax.add_patch(plt.Circle(p, R, fill=False, color=f"C{i}"))
@@ -152,7 +153,7 @@ def plot(path: str, seed: int) -> None:
             track = np.array([ref.sample(t)[i, :2] for t in np.linspace(0, ref.duration, 60)])
             ax.plot(*track.T, color=f"C{i}", lw=0.8)
         for ob in obs:
-            ax.add_patch(plt.Circle(ob["center"], ob["radius"], color="grey"))
+            ax.add_patch(plt.Circle(ob.center, ob.radius, color="grey"))
         ax.set_xlim(0, sc["arena"][0])
         ax.set_ylim(0, sc["arena"][1])
         ax.set_title(f"{name}: {f.kind}, robots 0/1/2 = C0/C1/C2")

@@ -171,7 +171,8 @@ def simulate_tracking(
     v_desired = np.empty((n, 2))
     for k in range(steps):
         ref_pose, v_ref, omega_ref, vdot_ref = reference(k * control_period)
-        v_desired[:, 0], v_desired[:, 1] = kinematic_smc(plant.pose, ref_pose, v_ref, omega_ref, vdot_ref, preset.kinematic)
+        v_desired[:, 0], v_desired[:, 1] = kinematic_smc(plant.pose, ref_pose, v_ref, omega_ref, vdot_ref, preset.kinematic,
+                                                         v_max=robot.v_max, omega_max=robot.omega_max)
         tau = ctrl.step(v_desired, plant.velocity, control_period)
         out["pose"][k] = plant.pose
         out["ref_pose"][k] = ref_pose

@@ -61,7 +61,7 @@ def test_equivalent_control_gives_the_held_torque_error_decay():
     params = DynamicParams(eta=3.0, gamma=0.0)
     plant = UnicyclePlant(PAPER_ROBOT, 3, substep=0.01)
     plant.reset(np.zeros((3, 3)))
-    ctrl = AdaptiveISMC(params, n_robots=3)
+    ctrl = AdaptiveISMC(params, robot=PAPER_ROBOT, n_robots=3)
     v_d = np.array([[0.05, 0.2], [-0.03, 0.0], [0.0, -0.3]])
     errors = []
     for _ in range(6):
@@ -110,7 +110,7 @@ def test_paper_gains_leave_the_sign_term_bias():
 
 
 def test_reset_restores_the_initial_state():
-    ctrl = AdaptiveISMC(TUNED.dynamic, n_robots=3)
+    ctrl = AdaptiveISMC(TUNED.dynamic, robot=PAPER_ROBOT, n_robots=3)
     first = [ctrl.step(velocity_profile(k * DT), np.zeros((3, 2)), DT) for k in range(5)]
     assert np.any(ctrl.c_hat != TUNED.dynamic.c_hat_initial)
     ctrl.reset()
@@ -121,7 +121,7 @@ def test_reset_restores_the_initial_state():
 
 def test_leakage_and_projection_bound_c_hat():
     params = DynamicParams(eta=1.0, gamma=100.0, c_hat_max=0.3, leakage=0.5, boundary_layer_v=0.1, boundary_layer_omega=0.1)
-    ctrl = AdaptiveISMC(params, n_robots=3)
+    ctrl = AdaptiveISMC(params, robot=PAPER_ROBOT, n_robots=3)
     for _ in range(50):  # the robots never move: s grows without bound
         ctrl.step(np.full((3, 2), 0.05), np.zeros((3, 2)), DT)
     np.testing.assert_allclose(ctrl.c_hat, 0.3)
@@ -132,7 +132,7 @@ def test_leakage_and_projection_bound_c_hat():
 
 
 def test_bad_input_raises():
-    ctrl = AdaptiveISMC(TUNED.dynamic, n_robots=3)
+    ctrl = AdaptiveISMC(TUNED.dynamic, robot=PAPER_ROBOT, n_robots=3)
     with pytest.raises(ValueError, match="shape"):
         ctrl.step(np.zeros((2, 2)), np.zeros((3, 2)), DT)
     with pytest.raises(ValueError, match="dt"):

@@ -94,7 +94,7 @@ def test_snapshot_is_read_only_world_state():
     assert np.allclose(snap.robot_velocities[:, 1], 0.3 * env.robot.omega_max, rtol=1e-3)
     assert snap.object_vertices.shape == (len(env.scenario.object_vertices), 2)
     assert snap.goal.tolist() == list(env.scenario.goal)
-    assert snap.obstacle_dicts() == env.scenario.obstacle_dicts()
+    assert snap.obstacles == env.scenario.obstacles
     # Nothing in it is a pymunk object.
     for field in dataclasses.fields(snap):
         value = getattr(snap, field.name)

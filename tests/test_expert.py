@@ -9,11 +9,16 @@ import numpy as np
 import pytest
 
 from controllers.expert import ExpertParams, ExpertPolicy
+from controllers.planning.strategy import StrategyParams
 from envs import transport_v0
+from envs.transport.params import PAPER_ROBOT, RobotParams
+
+FAST_ROBOT = RobotParams(v_max=2 * PAPER_ROBOT.v_max, omega_max=2 * PAPER_ROBOT.omega_max)
+"""The paper's robot with both speed limits doubled (0.16 m/s, 1.24 rad/s)."""
 
 
-def run_expert(scenario: str, mode: str, seed: int = 0, env=None):
-    env = env or transport_v0.parallel_env(scenario=scenario, action_mode=mode)
+def run_expert(scenario: str, mode: str, seed: int = 0, env=None, robot: RobotParams = PAPER_ROBOT):
+    env = env or transport_v0.parallel_env(scenario=scenario, action_mode=mode, robot=robot)
     env.reset(seed=seed)
     policy = ExpertPolicy(env)
     info = {}
@@ -24,6 +29,7 @@ def run_expert(scenario: str, mode: str, seed: int = 0, env=None):
     return env, policy, info
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("mode", ["torque", "velocity"])
 @pytest.mark.parametrize("scenario", ["paper_convex", "paper_concave"])
 def test_expert_solves_the_paper_runs(scenario, mode):
@@ -42,9 +48,12 @@ def test_expert_solves_the_paper_runs(scenario, mode):
     assert np.hypot(*(np.array(env.scenario.robots)[:, :2] - policy.plans[0].proper_points).T).min() > 0.5
 
 
-def test_expert_solves_a_sample_of_random_scenarios():
-    solved = [run_expert("random", "torque", seed)[2].get("is_success", False) for seed in range(10)]
-    assert sum(solved) >= 9, solved
+@pytest.mark.slow
+def test_expert_solves_a_sample_of_unseen_random_scenarios():
+    # Seeds 5000-5009 were never used in development (docs/expert.md: 0-299 were). An episode is
+    # deterministic (same seed, same result), so the count is exact.
+    solved = [bool(run_expert("random", "torque", seed)[2].get("is_success", False)) for seed in range(5000, 5010)]
+    assert solved == SOLVED_5000, solved
 
 
 class SnapshotOnly:

@@ -1,6 +1,7 @@
 """The kinematic sliding-mode controller (Eqs. 26-35) and the tuned preset's tracking."""
 
 import dataclasses
+import math
 
 import numpy as np
 import pytest
@@ -8,8 +9,11 @@ import pytest
 from controllers.kinematic import KinematicParams, kinematic_smc, switching_functions, tracking_error
 from envs.transport.angles import wrap_angle
 from controllers.presets import PAPER, TUNED
+from envs.transport.params import PAPER_ROBOT
 from envs.unicycle import integrate_unicycle
 from experiments.reproduce_paper import simulate_tracking
+
+V_MAX, OMEGA_MAX = PAPER_ROBOT.v_max, PAPER_ROBOT.omega_max
 
 
 def circle_reference(radius=0.5, speed=0.05, centre=(0.0, 0.5)):
@@ -76,10 +80,10 @@ def _kinematic_closed_loop(params, reference, offset, duration, dt):
     lyapunov, unsaturated = [], []
     for k in range(int(round(duration / dt))):
         ref_pose, v_ref, omega_ref, vdot_ref = reference(k * dt)
-        v, omega = kinematic_smc(pose, ref_pose, v_ref, omega_ref, vdot_ref, params)
+        v, omega = kinematic_smc(pose, ref_pose, v_ref, omega_ref, vdot_ref, params, v_max=V_MAX, omega_max=OMEGA_MAX)
         s = switching_functions(pose, ref_pose, v_ref, params)
         lyapunov.append(0.5 * float((s**2).sum()))
-        unsaturated.append(bool(np.all(np.abs(v) < params.v_max) and np.all(np.abs(omega) < params.omega_max)))
+        unsaturated.append(bool(np.all(np.abs(v) < V_MAX) and np.all(np.abs(omega) < OMEGA_MAX)))
         pose = integrate_unicycle(pose, v, omega, dt)
     return np.array(lyapunov), np.array(unsaturated)
 
@@ -103,11 +107,12 @@ def test_lyapunov_function_does_not_increase(preset, reference):
 
 def test_denominator_guard_keeps_omega_bounded_and_signed():
     # k_0 = 1, v_w = 1 m/s, y_E = 0: D = 1 + x_E, zero when the robot is 1 m ahead of its reference.
-    params = KinematicParams(lateral_gain=1.0, denominator_floor=0.1, v_max=1e6, omega_max=1e6)
+    params = KinematicParams(lateral_gain=1.0, denominator_floor=0.1)
     omega_w = 0.3  # s2 = 0, so the numerator of Eq. 34 is exactly omega_w
     for ahead, expected in ((1.0, 3.0), (1.0 - 1e-9, 3.0), (1.0 + 1e-9, -3.0), (1.05, -3.0), (0.5, 0.6), (1.5, -0.6)):
         pose = np.array([[ahead, 0.0, 0.0]])
-        _, omega = kinematic_smc(pose, np.zeros((1, 3)), np.ones(1), np.full(1, omega_w), np.zeros(1), params)
+        _, omega = kinematic_smc(pose, np.zeros((1, 3)), np.ones(1), np.full(1, omega_w), np.zeros(1), params,
+                                 v_max=1e6, omega_max=1e6)
         assert np.isfinite(omega[0])
         assert omega[0] == pytest.approx(expected, rel=1e-6)
 
@@ -117,25 +122,34 @@ def test_commands_saturate_and_accept_single_robot_input():
     pose = rng.uniform(-2.0, 2.0, (200, 3))
     ref = rng.uniform(-2.0, 2.0, (200, 3))
     params = TUNED.kinematic
-    v, omega = kinematic_smc(pose, ref, np.full(200, 0.05), np.zeros(200), np.zeros(200), params)
+    v, omega = kinematic_smc(pose, ref, np.full(200, 0.05), np.zeros(200), np.zeros(200), params,
+                             v_max=V_MAX, omega_max=OMEGA_MAX)
     assert v.shape == omega.shape == (200,)
-    assert np.abs(v).max() == pytest.approx(params.v_max) and np.abs(omega).max() == pytest.approx(params.omega_max)
-    v0, omega0 = kinematic_smc(pose[7], ref[7], 0.05, 0.0, 0.0, params)
+    assert np.abs(v).max() == pytest.approx(V_MAX) and np.abs(omega).max() == pytest.approx(OMEGA_MAX)
+    v0, omega0 = kinematic_smc(pose[7], ref[7], 0.05, 0.0, 0.0, params, v_max=V_MAX, omega_max=OMEGA_MAX)
+    assert (float(v0), float(omega0)) == (v[7], omega[7])
+    # the limits are the caller's (the robot's), not the gains': doubled limits, doubled caps
+    v2, omega2 = kinematic_smc(pose, ref, np.full(200, 0.05), np.zeros(200), np.zeros(200), params,
+                               v_max=2 * V_MAX, omega_max=2 * OMEGA_MAX)
+    assert np.abs(v2).max() == pytest.approx(2 * V_MAX) and np.abs(omega2).max() == pytest.approx(2 * OMEGA_MAX)
     assert (float(v0), float(omega0)) == (v[7], omega[7])
 
 
 def test_on_reference_command_is_the_feed_forward():
     pose = np.array([[0.3, -0.2, 0.4], [1.0, 1.0, -2.0]])
-    v, omega = kinematic_smc(pose, pose, np.array([0.05, 0.02]), np.array([0.1, -0.2]), np.array([0.01, 0.0]), TUNED.kinematic)
+    v, omega = kinematic_smc(pose, pose, np.array([0.05, 0.02]), np.array([0.1, -0.2]), np.array([0.01, 0.0]), TUNED.kinematic,
+                             v_max=V_MAX, omega_max=OMEGA_MAX)
     np.testing.assert_allclose(v, [0.05, 0.02], atol=1e-15)
     np.testing.assert_allclose(omega, [0.1, -0.2], atol=1e-15)
 
 
 def test_bad_input_raises():
     with pytest.raises(ValueError, match="shape"):
-        kinematic_smc(np.zeros((3, 3)), np.zeros((2, 3)), 0.05, 0.0, 0.0, PAPER.kinematic)
+        kinematic_smc(np.zeros((3, 3)), np.zeros((2, 3)), 0.05, 0.0, 0.0, PAPER.kinematic, v_max=V_MAX, omega_max=OMEGA_MAX)
     with pytest.raises(ValueError, match="v_max"):
-        KinematicParams(v_max=0.0)
+        kinematic_smc(np.zeros(3), np.zeros(3), 0.05, 0.0, 0.0, PAPER.kinematic, v_max=0.0, omega_max=OMEGA_MAX)
+    with pytest.raises(ValueError, match="omega_max"):
+        kinematic_smc(np.zeros(3), np.zeros(3), 0.05, 0.0, 0.0, PAPER.kinematic, v_max=V_MAX, omega_max=math.inf)
     with pytest.raises(ValueError, match="denominator_floor"):
         KinematicParams(denominator_floor=1.5)
     with pytest.raises(ValueError, match="fuzzy_s1"):

@@ -17,6 +17,7 @@ from controllers.planning.approach import approach_space
 from controllers.planning.formation import PAPER_FORMATION, ccw_vertices, formation_candidates
 from controllers.planning.theta_star import search
 from envs.transport.params import PAPER_ROBOT
+from envs.transport.scenario import CircleObstacle
 
 R = PAPER_ROBOT.radius
 K, DELTA = PAPER_FORMATION.k, PAPER_FORMATION.delta
@@ -110,7 +111,7 @@ def test_obstacles_and_walls_exclude_candidates():
     free = proper_points(vertices, R, (0, 1))
     assert free.kind == "same_edge" and np.allclose(free.direction, [0, 1])
     # an obstacle on the followers' side forces another formation, clear of it
-    blocker = {"center": [0.25, -0.5], "radius": 0.2}
+    blocker = CircleObstacle((0.25, -0.5), 0.2)
     f = proper_points(vertices, R, (0, 1), obstacles=[blocker])
     assert not np.allclose(f.direction, [0, 1])
     d = np.hypot(*(f.points - [0.25, -0.5]).T) - 0.2 - R
@@ -141,7 +142,7 @@ def test_paper_runs_reproduce_the_proper_points(name):
     V = np.asarray(sc["object"]["vertices"], dtype=float)
     poly = shapely.Polygon(V)
     starts = np.asarray(sc["robots"], dtype=float)
-    obstacles = sc.get("obstacles") or []
+    obstacles = [CircleObstacle(tuple(o["center"]), o["radius"]) for o in sc.get("obstacles") or []]
     arena = sc["arena"]
     goal = np.asarray(sc["goal"], dtype=float)
     centroid = np.asarray(poly.centroid.coords[0])
@@ -160,7 +161,7 @@ def test_paper_runs_reproduce_the_proper_points(name):
     box = shapely.box(0, 0, *arena)
     assert box.contains(poly) and box.contains(goal_poly)
     for ob in obstacles:
-        disc = shapely.Point(ob["center"]).buffer(ob["radius"])
+        disc = shapely.Point(ob.center).buffer(ob.radius)
         assert not disc.intersects(poly) and not disc.intersects(goal_poly)
 
 

@@ -16,6 +16,7 @@ from controllers.planning.approach import DEFAULT_APPROACH, approach_space, unic
 from controllers.planning.theta_star import search
 from controllers.planning.transport import DEFAULT_TRANSPORT
 from envs.transport.params import PAPER_ROBOT
+from envs.transport.scenario import CircleObstacle, PolygonObstacle
 
 R = PAPER_ROBOT.radius
 V_MAX, W_MAX = PAPER_ROBOT.v_max, PAPER_ROBOT.omega_max
@@ -26,7 +27,8 @@ DT = 0.02  # [s] sampling of the checks
 def load(name):
     sc = yaml.safe_load((SCENARIOS / f"{name}.yaml").read_text())
     V = np.asarray(sc["object"]["vertices"], dtype=float)
-    return sc, V, sc.get("obstacles") or [], sc["arena"], np.asarray(sc["robots"], dtype=float), np.asarray(sc["goal"])
+    obstacles = [CircleObstacle(tuple(o["center"]), o["radius"]) for o in sc.get("obstacles") or []]
+    return sc, V, obstacles, sc["arena"], np.asarray(sc["robots"], dtype=float), np.asarray(sc["goal"])
 
 
 def samples(ref, duration):
@@ -128,7 +130,7 @@ def check_transport(ref, V, formation, obstacles, arena, goal):
         assert box.contains(moved)
         discs = [shapely.Point(p).buffer(R) for p in rows[k, :, :2]]
         for ob in obstacles:
-            obs = shapely.Point(ob["center"]).buffer(ob["radius"])
+            obs = shapely.Point(ob.center).buffer(ob.radius)
             assert not obs.intersects(moved) and not any(obs.intersects(d) for d in discs)
     # holds the final pose afterwards
     late = ref.sample(ref.duration + 10.0)
@@ -151,7 +153,7 @@ def test_transport_turns_a_corner_with_every_robot_forward():
     _, V, _, _, _, _ = load("paper_concave")
     f = proper_points(V, R, (0, 1))
     formation = f.points
-    obstacles = [{"center": [2.0, 3.2], "radius": 0.3}]
+    obstacles = [CircleObstacle((2.0, 3.2), 0.3)]
     goal = np.array([2.5, 5.3])
     ref = plan_transport(formation, V, goal, obstacles, (6.0, 6.5), R, V_MAX, W_MAX)
     assert len(ref.path) >= 3  # it had to turn
@@ -162,7 +164,7 @@ def test_transport_turns_a_corner_with_every_robot_forward():
 def test_too_sharp_corners_raise_no_path_error():
     _, V, _, _, _, _ = load("paper_concave")
     f = proper_points(V, R, (0, 1))
-    wall = {"vertices": [[0.0, 3.0], [4.0, 3.0], [4.0, 3.3], [0.0, 3.3]]}  # a hairpin round its end
+    wall = PolygonObstacle(((0.0, 3.0), (4.0, 3.0), (4.0, 3.3), (0.0, 3.3)))  # a hairpin round its end
     with pytest.raises(NoPathError, match="re-form"):
         plan_transport(f.points, V, [1.95, 5.3], [wall], (6.5, 6.5), R, V_MAX, W_MAX)
 
@@ -172,13 +174,13 @@ def test_bad_input_is_a_value_error():
     starts = np.array([[0.2, 1.7, 0.0], [0.2, 0.2, 0.0], [0.2, 1.0, 0.0]])
     goals = np.array([[1.9, 1.8], [2.5, 1.0], [1.4, 1.0]])
     with pytest.raises(ValueError, match="starts"):
-        plan_approach(starts[:, :2], goals, (0, 1), V, [], (4.5, 6.5))
+        plan_approach(starts[:, :2], goals, (0, 1), V, [], (4.5, 6.5), R, V_MAX, W_MAX)
     with pytest.raises(ValueError, match="final_heading"):
-        plan_approach(starts, goals, (0, 1, 0, 1), V, [], (4.5, 6.5))
+        plan_approach(starts, goals, (0, 1, 0, 1), V, [], (4.5, 6.5), R, V_MAX, W_MAX)
     with pytest.raises(ValueError, match="formation_points"):
-        plan_transport(goals[:2], V, (1.95, 5.3), [], (4.5, 6.5))
+        plan_transport(goals[:2], V, (1.95, 5.3), [], (4.5, 6.5), R, V_MAX, W_MAX)
     with pytest.raises(ValueError, match="goal"):
-        plan_transport(goals, V, (1.95, math.nan), [], (4.5, 6.5))
+        plan_transport(goals, V, (1.95, math.nan), [], (4.5, 6.5), R, V_MAX, W_MAX)
     with pytest.raises(ValueError, match="cruise_fraction"):
         type(DEFAULT_TRANSPORT)(cruise_fraction=1.5)
 
@@ -203,7 +205,7 @@ def test_lead_in_leg_starts_along_the_formation_direction():
     # without lead_in the same goal is straight: the followers would push 60 deg off their edge
     assert len(plan_transport(f.points, V, goal, [], arena, R, V_MAX, W_MAX).path) == 2
     # a leg into an obstacle is refused: a bar above the object, the goal off to its right
-    bar = {"vertices": [[0.8, 2.5], [3.2, 2.5], [3.2, 2.7], [0.8, 2.7]]}
+    bar = PolygonObstacle(((0.8, 2.5), (3.2, 2.5), (3.2, 2.7), (0.8, 2.7)))
     with pytest.raises(NoPathError, match="lead-in"):
         plan_transport(f.points, V, c0 + [3.0, 0.0], [bar], arena, R, V_MAX, W_MAX, lead_in=f.direction)
 
@@ -215,7 +217,7 @@ def test_lead_in_when_the_way_ahead_is_blocked_and_turns_across_pi():
     _, V, _, _, _, _ = load("paper_concave")
     f = proper_points(V, R, (0, 1))
     c0 = np.asarray(shapely.Polygon(V).centroid.coords[0])
-    disc = {"center": [float(c0[0]) + 0.8, 3.0], "radius": 0.2}
+    disc = CircleObstacle((float(c0[0]) + 0.8, 3.0), 0.2)
     goal = c0 + [0.0, 3.9]
     arena = (6.5, 6.5)
     ref = plan_transport(f.points, V, goal, [disc], arena, R, V_MAX, W_MAX, lead_in=f.direction)

@@ -9,8 +9,9 @@ import pytest
 import shapely
 
 from controllers.planning import FreeSpace, NoPathError, plan_path, search, visibility_shortest_path
-from controllers.planning.geometry import Circle, inflate, parse_obstacle
-from controllers.planning.random_maps import BENCH_MAPS, RandomMapParams, random_map
+from benchmarks.random_maps import BENCH_MAPS, RandomMapParams, random_map
+from controllers.planning.geometry import inflate, obstacle_shape
+from envs.transport.scenario import CircleObstacle, PolygonObstacle
 
 ARENA = (6.0, 6.0)
 CLEARANCE = 0.2
@@ -19,7 +20,7 @@ CLEARANCE = 0.2
 def raw_geometry(obstacle) -> shapely.Geometry:
     """The obstacle's true shape (a circle as a fine polygon inside the true disc is NOT
     conservative, so circles are measured analytically in ``segment_clearance``)."""
-    return parse_obstacle(obstacle)
+    return obstacle_shape(obstacle)
 
 
 def segment_clearance(path: np.ndarray, obstacles, arena=ARENA) -> float:
@@ -28,8 +29,8 @@ def segment_clearance(path: np.ndarray, obstacles, arena=ARENA) -> float:
     d = math.inf
     for ob in obstacles:
         geom = raw_geometry(ob)
-        if isinstance(geom, Circle):
-            d = min(d, line.distance(shapely.Point(geom.cx, geom.cy)) - geom.radius)
+        if isinstance(geom, CircleObstacle):
+            d = min(d, line.distance(shapely.Point(*geom.center)) - geom.radius)
         else:
             d = min(d, line.distance(geom))
     xs, ys = path[:, 0], path[:, 1]
@@ -37,24 +38,24 @@ def segment_clearance(path: np.ndarray, obstacles, arena=ARENA) -> float:
 
 
 def test_inflated_polygon_contains_the_true_offset():
-    square = {"vertices": [[1, 1], [2, 1], [2, 2], [1, 2]]}
-    disc = {"center": [4.0, 4.0], "radius": 0.5}
+    square = PolygonObstacle(((1.0, 1.0), (2.0, 1.0), (2.0, 2.0), (1.0, 2.0)))
+    disc = CircleObstacle((4.0, 4.0), 0.5)
     for ob in (square, disc):
-        geom = parse_obstacle(ob)
+        geom = obstacle_shape(ob)
         infl = inflate(geom, 0.3).polygon
         ring = shapely.get_coordinates(infl.exterior)
         # every chord midpoint and vertex of the inflated ring is at >= 0.3 from the obstacle
         mids = 0.5 * (ring[1:] + ring[:-1])
         for pts in (ring, mids):
-            if isinstance(geom, Circle):
-                d = np.hypot(pts[:, 0] - geom.cx, pts[:, 1] - geom.cy) - geom.radius
+            if isinstance(geom, CircleObstacle):
+                d = np.hypot(pts[:, 0] - geom.center[0], pts[:, 1] - geom.center[1]) - geom.radius
             else:
                 d = shapely.distance(geom, shapely.points(pts))
             assert d.min() >= 0.3 - 1e-9
     # a plain shapely buffer is NOT conservative: its chords cut inside the offset
-    plain = parse_obstacle(square).buffer(0.3, quad_segs=8)
+    plain = obstacle_shape(square).buffer(0.3, quad_segs=8)
     mids = 0.5 * (shapely.get_coordinates(plain.exterior)[1:] + shapely.get_coordinates(plain.exterior)[:-1])
-    assert shapely.distance(parse_obstacle(square), shapely.points(mids)).min() < 0.3 - 1e-4
+    assert shapely.distance(obstacle_shape(square), shapely.points(mids)).min() < 0.3 - 1e-4
 
 
 def test_grid_is_conservative_and_its_line_of_sight_implies_exact_clearance():
@@ -85,7 +86,7 @@ def test_straight_line_on_an_empty_map_keeps_start_and_goal_exactly():
 
 
 def test_path_around_a_wall_is_near_optimal_with_exact_endpoints():
-    wall = {"vertices": [[2.9, 0.0], [3.1, 0.0], [3.1, 4.5], [2.9, 4.5]]}
+    wall = PolygonObstacle(((2.9, 0.0), (3.1, 0.0), (3.1, 4.5), (2.9, 4.5)))
     start, goal = (1.0, 1.0), (5.0, 1.0)
     space = FreeSpace([(wall, CLEARANCE)], ARENA, CLEARANCE, 0.05)
     for algorithm in ("theta", "lazy"):
@@ -100,8 +101,8 @@ def test_no_corner_cutting_between_diagonal_blocked_cells():
     # Two squares meeting at one corner (2, 2), zero clearance. The straight start-goal segment
     # crosses square a; the shortest exact path squeezes through the corner point (1.89 m). The
     # grid search must not cut between the two diagonal blocked cells there: it goes round.
-    a = {"vertices": [[1.0, 1.0], [2.0, 1.0], [2.0, 2.0], [1.0, 2.0]]}
-    b = {"vertices": [[2.0, 2.0], [3.0, 2.0], [3.0, 3.0], [2.0, 3.0]]}
+    a = PolygonObstacle(((1.0, 1.0), (2.0, 1.0), (2.0, 2.0), (1.0, 2.0)))
+    b = PolygonObstacle(((2.0, 2.0), (3.0, 2.0), (3.0, 3.0), (2.0, 3.0)))
     space = FreeSpace([(a, 0.0), (b, 0.0)], ARENA, 0.0, 0.05)
     h = space.resolution
     assert not space.grid_line_of_sight(1.5 / h, 2.5 / h, 2.5 / h, 1.5 / h)
@@ -121,18 +122,25 @@ def test_walled_off_goal_raises_no_path_error():
         with pytest.raises(NoPathError):
             plan_path((1.0, 1.0), (4.0, 4.0), [ring], clearance=0.1, arena=ARENA, algorithm=algorithm)
     with pytest.raises(NoPathError, match="not in free space"):
-        plan_path((1.0, 1.0), (4.0, 4.0), [{"center": [4.0, 4.1], "radius": 0.3}], clearance=0.2)
+        plan_path((1.0, 1.0), (4.0, 4.0), [CircleObstacle((4.0, 4.1), 0.3)], clearance=0.2, arena=ARENA)
 
 
 def test_bad_input_is_a_value_error():
     with pytest.raises(ValueError, match="radius"):
-        plan_path((1, 1), (2, 2), [{"center": [3, 3], "radius": -1}])
+        plan_path((1, 1), (2, 2), [CircleObstacle((3.0, 3.0), -1.0)], clearance=0.2, arena=ARENA)
+    with pytest.raises(ValueError, match="vertices"):
+        plan_path((1, 1), (2, 2), [PolygonObstacle(((3.0, 3.0), (4.0, 3.0)))], clearance=0.2, arena=ARENA)
+    with pytest.raises(ValueError, match="simple polygon"):
+        plan_path((1, 1), (2, 2), [PolygonObstacle(((3.0, 3.0), (4.0, 4.0), (4.0, 3.0), (3.0, 4.0)))],
+                  clearance=0.2, arena=ARENA)
+    with pytest.raises(ValueError, match="CircleObstacle"):
+        plan_path((1, 1), (2, 2), [{"center": [3, 3], "radius": 0.2}], clearance=0.2, arena=ARENA)
     with pytest.raises(ValueError, match="algorithm"):
-        plan_path((1, 1), (2, 2), [], algorithm="astar")
+        plan_path((1, 1), (2, 2), [], clearance=0.2, arena=ARENA, algorithm="astar")
     with pytest.raises(ValueError, match="arena"):
-        plan_path((1, 1), (2, 2), [], arena=(6.0, -1.0))
+        plan_path((1, 1), (2, 2), [], clearance=0.2, arena=(6.0, -1.0))
     with pytest.raises(ValueError, match="resolution"):
-        plan_path((1, 1), (2, 2), [], resolution=0.0)
+        plan_path((1, 1), (2, 2), [], clearance=0.2, arena=ARENA, resolution=0.0)
 
 
 def test_quality_and_clearance_over_50_random_maps():
@@ -164,7 +172,8 @@ def test_random_maps_are_seeded_and_respect_the_gap_filter():
     a = random_map(np.random.default_rng(3), params)
     b = random_map(np.random.default_rng(3), params)
     assert a[0] == b[0] and np.array_equal(a[1], b[1]) and np.array_equal(a[2], b[2])
-    polys = [inflate(parse_obstacle(ob), params.clearance).polygon for ob in a[0]]
+    assert {type(ob) for ob in a[0]} == {CircleObstacle, PolygonObstacle}
+    polys = [inflate(obstacle_shape(ob), params.clearance).polygon for ob in a[0]]
     for i in range(len(polys)):
         for j in range(i + 1, len(polys)):
             d = polys[i].distance(polys[j])

@@ -29,12 +29,11 @@ from collections.abc import Sequence
 import numpy as np
 import shapely
 
-from envs.transport.params import PAPER_ROBOT
-
-from .geometry import Circle, FreeSpace
-from .theta_star import NoPathError, search
 from envs.transport.angles import wrap_angle
+from envs.transport.scenario import CircleObstacle
 
+from .geometry import FreeSpace, PlannerObstacle
+from .theta_star import NoPathError, search
 from .timing import trapezoid
 
 
@@ -82,8 +81,8 @@ DEFAULT_APPROACH = ApproachParams()
 """Defaults: 80 % of the speed limits, 2-5 cm margins."""
 
 
-def approach_space(object_vertices: Sequence[Sequence[float]] | None, obstacles: Sequence, arena: Sequence[float],
-                   robot_radius: float = PAPER_ROBOT.radius, resolution: float = 0.05,
+def approach_space(object_vertices: Sequence[Sequence[float]] | None, obstacles: Sequence[PlannerObstacle],
+                   arena: Sequence[float], robot_radius: float, resolution: float = 0.05,
                    discs: Sequence[Sequence[float]] = (), params: ApproachParams = DEFAULT_APPROACH,
                    keep_free: Sequence[Sequence[float]] = ()) -> FreeSpace:
     """Free space of one robot's centre: obstacles and walls inflated by R + obstacle_margin, the
@@ -97,7 +96,7 @@ def approach_space(object_vertices: Sequence[Sequence[float]] | None, obstacles:
         items.append((shapely.Polygon(np.asarray(object_vertices, dtype=float)), R - params.object_slack))
     for d in discs:
         room = [float(np.hypot(d[0] - p[0], d[1] - p[1])) - R - DISC_SLACK for p in keep_free]
-        items.append((Circle(float(d[0]), float(d[1]), R), max(min([R + params.robot_margin, *room]), 0.0)))
+        items.append((CircleObstacle((float(d[0]), float(d[1])), R), max(min([R + params.robot_margin, *room]), 0.0)))
     return FreeSpace(items, arena, R + params.obstacle_margin, resolution)
 
 
@@ -217,9 +216,8 @@ def _positions(ref: RobotReference, times: np.ndarray) -> np.ndarray:
 
 
 def plan_approach(starts: np.ndarray, goals: np.ndarray, final_heading: Sequence[float] | float,
-                  object_vertices: Sequence[Sequence[float]], obstacles: Sequence = (),
-                  arena: Sequence[float] = (6.0, 6.0), robot_radius: float = PAPER_ROBOT.radius,
-                  v_max: float = PAPER_ROBOT.v_max, omega_max: float = PAPER_ROBOT.omega_max,
+                  object_vertices: Sequence[Sequence[float]], obstacles: Sequence[PlannerObstacle],
+                  arena: Sequence[float], robot_radius: float, v_max: float, omega_max: float,
                   resolution: float = 0.05, params: ApproachParams = DEFAULT_APPROACH) -> ApproachPlan:
     """Collision-free timed approaches of three robots (see the module docstring).
 
@@ -228,7 +226,13 @@ def plan_approach(starts: np.ndarray, goals: np.ndarray, final_heading: Sequence
         goals: (3, 2) proper points in robot order [m] (e.g. ``formation.points[perm]``).
         final_heading: (3,) headings [rad], or the transport direction u as a 2-vector (all
             robots then face u).
-        object_vertices: the object's corners [m]; obstacles: scenario-schema obstacles.
+        object_vertices: the object's corners [m].
+        obstacles: ``CircleObstacle`` / ``PolygonObstacle`` (``envs.transport.scenario``) or
+            shapely geometries.
+        arena: ``(width, height)`` [m].
+        robot_radius, v_max, omega_max: the robots' R [m], speed [m/s] and turn-rate [rad/s]
+            limits (``RobotParams``: the env's ``snapshot().robot_params``).
+        resolution: planning grid cell [m]; params: margins and reference limits.
 
     Raises:
         NoPathError: no priority order gives every robot a path.

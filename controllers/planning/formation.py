@@ -37,9 +37,9 @@ from collections.abc import Sequence
 import numpy as np
 import shapely
 
-from envs.transport.params import PAPER_ROBOT
+from envs.transport.geometry import as_counter_clockwise
 
-from .geometry import obstacle_distance, parse_obstacle
+from .geometry import PlannerObstacle, obstacle_distance, obstacle_shape
 from .theta_star import NoPathError, search
 
 KINDS = ("same_edge", "different_edges", "notch")
@@ -114,24 +114,20 @@ class Formation:
 
 
 def ccw_vertices(vertices: Sequence[Sequence[float]]) -> np.ndarray:
-    """(n, 2) corners of a simple polygon in counter-clockwise order; ``ValueError`` otherwise."""
+    """(n, 2) corners [m] of a simple polygon in counter-clockwise order
+    (``envs.transport.geometry.as_counter_clockwise`` as an array); ``ValueError`` unless they
+    are >= 3 finite pairs forming a simple polygon with positive area."""
     v = np.asarray(vertices, dtype=float)
     if v.ndim != 2 or v.shape[1] != 2 or len(v) < 3 or not np.all(np.isfinite(v)):
         raise ValueError(f"object vertices must be >= 3 finite [x, y] pairs, got {np.asarray(vertices).tolist()}")
     poly = shapely.Polygon(v)
     if not poly.is_valid or poly.area <= 0:
         raise ValueError("object vertices do not form a simple polygon with positive area")
-    x, y = v[:, 0], v[:, 1]
-    signed = 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
-    return v if signed > 0 else v[::-1].copy()
+    return np.array(as_counter_clockwise(v))
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
     return v / float(np.hypot(*v))
-
-
-def _rot90(v: np.ndarray) -> np.ndarray:
-    return np.array([-v[1], v[0]])
 
 
 def _notch_leader(V: np.ndarray, poly: shapely.Polygon, apex: np.ndarray, u: np.ndarray, R: float) -> tuple[np.ndarray, int] | None:
@@ -225,13 +221,13 @@ def formation_clearances(f: Formation, vertices: np.ndarray, obstacles: Sequence
     poly = shapely.Polygon(vertices)
     obj = shapely.distance(poly, shapely.points(pts)) - R
     pair = min(float(np.hypot(*(pts[a] - pts[b]))) for a, b in itertools.combinations(range(3), 2)) - 2 * R
-    obs = min((float(np.min(obstacle_distance(parse_obstacle(o), pts))) for o in obstacles), default=math.inf) - R
+    obs = min((float(np.min(obstacle_distance(obstacle_shape(o), pts))) for o in obstacles), default=math.inf) - R
     width, height = arena
     walls = float(np.min(np.concatenate([pts[:, 0], pts[:, 1], width - pts[:, 0], height - pts[:, 1]]))) - R
     return {"object": float(np.min(obj)), "robots": pair, "obstacles": obs, "walls": walls}
 
 
-def proper_points(vertices: Sequence[Sequence[float]], robot_radius: float = PAPER_ROBOT.radius,
+def proper_points(vertices: Sequence[Sequence[float]], robot_radius: float,
                   direction: Sequence[float] = (1.0, 0.0), obstacles: Sequence = (),
                   arena: Sequence[float] | None = None, k: float = PAPER_FORMATION.k,
                   delta: float = PAPER_FORMATION.delta, min_push: float = PAPER_FORMATION.min_push,
@@ -245,7 +241,8 @@ def proper_points(vertices: Sequence[Sequence[float]], robot_radius: float = PAP
         robot_radius: R [m].
         direction: wanted direction of motion (any non-zero 2-vector), e.g. toward the next
             point of the object's planned path.
-        obstacles: scenario-schema obstacles; every disc keeps ``obstacle_margin`` from them.
+        obstacles: ``CircleObstacle`` / ``PolygonObstacle`` (``envs.transport.scenario``) or
+            shapely geometries; every disc keeps ``obstacle_margin`` from them.
         arena: ``(width, height)`` [m]; when given every disc keeps ``obstacle_margin`` from the walls.
         k, delta, min_push, k_min: see :class:`FormationParams`.
         starts: optional (3, 2) robot positions [m]; breaks ties by total straight distance of the
@@ -258,7 +255,7 @@ def proper_points(vertices: Sequence[Sequence[float]], robot_radius: float = PAP
                              obstacle_margin, starts, k_min)[0]
 
 
-def ranked_formations(vertices: Sequence[Sequence[float]], robot_radius: float = PAPER_ROBOT.radius,
+def ranked_formations(vertices: Sequence[Sequence[float]], robot_radius: float,
                       direction: Sequence[float] = (1.0, 0.0), obstacles: Sequence = (),
                       arena: Sequence[float] | None = None, k: float = PAPER_FORMATION.k,
                       delta: float = PAPER_FORMATION.delta, min_push: float = PAPER_FORMATION.min_push,
@@ -298,13 +295,15 @@ def ranked_formations(vertices: Sequence[Sequence[float]], robot_radius: float =
     return [t[3] for t in sorted(scored, key=lambda t: t[:3])]
 
 
-def assign_robots(starts: np.ndarray, points: np.ndarray, obstacles: Sequence = (), arena: Sequence[float] = (6.0, 6.0),
-                  object_vertices: Sequence[Sequence[float]] | None = None, robot_radius: float = PAPER_ROBOT.radius,
+def assign_robots(starts: np.ndarray, points: np.ndarray, obstacles: Sequence[PlannerObstacle], arena: Sequence[float],
+                  object_vertices: Sequence[Sequence[float]] | None, robot_radius: float,
                   pin_leader: bool = True, resolution: float = 0.05) -> tuple[int, int, int]:
     """Robot-to-point assignment by least total path length (METHOD.md section 2).
 
     ``starts`` (3, 2) or (3, 3) robot positions [m]; ``points`` (3, 2) [leader, follower 1,
-    follower 2]. Path lengths are Lazy Theta* paths avoiding the obstacles and the object (see
+    follower 2]; ``obstacles`` typed scenario obstacles (or shapely geometries); ``arena``
+    ``(width, height)`` [m]; ``object_vertices`` the object's corners [m] (None: no object);
+    ``robot_radius`` R [m]. Path lengths are Lazy Theta* paths avoiding the obstacles and the object (see
     :func:`~.approach.approach_space`). Returns ``perm``: robot i goes to point ``perm[i]``.
     ``pin_leader=True`` keeps robot 0 (the scenario's leader) on point 0 and assigns the
     followers; ``False`` tries all 3! assignments. Unreachable pairs count as infinite; raises

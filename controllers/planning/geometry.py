@@ -1,8 +1,8 @@
 """Inflated geometry and the conservative occupancy grid that the planners search.
 
 Conventions (METHOD.md sections 3-4): the arena is ``[0, W] x [0, H]`` metres with walls on its
-border; an obstacle is a scenario-schema dict (``{"center": [x, y], "radius": r}`` or
-``{"vertices": [[x, y], ...]}``) or a shapely geometry. "Inflating by a clearance c" means taking
+border; an obstacle is one of the scenario's typed obstacles (``CircleObstacle``,
+``PolygonObstacle`` from ``envs.transport.scenario``, plain data) or a shapely geometry. "Inflating by a clearance c" means taking
 the Minkowski sum with a disc of radius c; every inflated polygon built here CONTAINS the true
 offset (its chords lie outside it), so a segment clear of the inflated polygon keeps at least c
 from the obstacle. The walls are inflated exactly (the free box shrinks by c).
@@ -19,10 +19,12 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Iterable, Sequence
-from typing import Any
+from typing import Union
 
 import numpy as np
 import shapely
+
+from envs.transport.scenario import CircleObstacle, PolygonObstacle
 
 QUAD_SEGS = 8
 """Segments per quarter circle of every inflated arc (a circle becomes a 32-gon)."""
@@ -39,56 +41,47 @@ def _cover_factor(quad_segs: int) -> float:
     return 1.0 / math.cos(math.pi / (4 * quad_segs))
 
 
-@dataclasses.dataclass(frozen=True)
-class Circle:
-    """A disc obstacle: centre ``(cx, cy)`` [m] and ``radius`` [m]."""
-
-    cx: float
-    """Centre x [m]."""
-    cy: float
-    """Centre y [m]."""
-    radius: float
-    """Radius [m]."""
+PlannerObstacle = Union[CircleObstacle, PolygonObstacle, shapely.Geometry]
+"""What the planners accept as an obstacle: the scenario's typed obstacles, or a shapely geometry."""
 
 
-def parse_obstacle(obstacle: Any) -> Circle | shapely.Geometry:
-    """One obstacle in the scenario schema (or a shapely geometry / :class:`Circle`).
-
-    ``{"center": [x, y], "radius": r}`` becomes a :class:`Circle` (inflated as an exact circle),
-    ``{"vertices": [...]}`` a ``shapely.Polygon``. Raises ``ValueError`` on anything else.
+def obstacle_shape(obstacle: PlannerObstacle) -> CircleObstacle | shapely.Geometry:
+    """The planner's form of one obstacle: a :class:`CircleObstacle` as it is (inflated and
+    measured as an exact circle), a :class:`PolygonObstacle` as its ``shapely.Polygon``, a
+    shapely geometry as it is. Raises ``ValueError`` on anything else, on a circle whose centre
+    is not 2 finite numbers or whose radius is not > 0 [m], and on a polygon that is not simple
+    with positive area.
     """
-    if isinstance(obstacle, Circle):
-        return obstacle
-    if isinstance(obstacle, shapely.Geometry):
-        if obstacle.is_empty:
-            raise ValueError("obstacle geometry is empty")
-        return obstacle
-    if not isinstance(obstacle, dict):
-        raise ValueError(f"obstacle must be a dict or a shapely geometry, got {type(obstacle).__name__}")
-    if "center" in obstacle:
-        center = np.asarray(obstacle["center"], dtype=float)
-        radius = float(obstacle.get("radius", float("nan")))
+    if isinstance(obstacle, CircleObstacle):
+        center = np.asarray(obstacle.center, dtype=float)
         if center.shape != (2,) or not np.all(np.isfinite(center)):
-            raise ValueError(f"obstacle center must be 2 finite numbers, got {obstacle['center']!r}")
-        if not (math.isfinite(radius) and radius > 0):
-            raise ValueError(f"obstacle radius must be a finite positive number, got {obstacle.get('radius')!r}")
-        return Circle(float(center[0]), float(center[1]), radius)
-    if "vertices" in obstacle:
-        vertices = np.asarray(obstacle["vertices"], dtype=float)
+            raise ValueError(f"obstacle center must be 2 finite numbers, got {obstacle.center!r}")
+        if not (isinstance(obstacle.radius, (int, float)) and math.isfinite(obstacle.radius) and obstacle.radius > 0):
+            raise ValueError(f"obstacle radius must be a finite positive number, got {obstacle.radius!r}")
+        return obstacle
+    if isinstance(obstacle, PolygonObstacle):
+        vertices = np.asarray(obstacle.vertices, dtype=float)
         if vertices.ndim != 2 or vertices.shape[1] != 2 or len(vertices) < 3 or not np.all(np.isfinite(vertices)):
-            raise ValueError(f"obstacle vertices must be >= 3 finite [x, y] pairs, got {obstacle['vertices']!r}")
+            raise ValueError(f"obstacle vertices must be >= 3 finite (x, y) pairs, got {obstacle.vertices!r}")
         polygon = shapely.Polygon(vertices)
         if not polygon.is_valid or polygon.area <= 0:
             raise ValueError(f"obstacle polygon is not a simple polygon with positive area: {vertices.tolist()}")
         return polygon
-    raise ValueError(f"obstacle dict needs 'center'+'radius' or 'vertices', got keys {sorted(obstacle)}")
+    if isinstance(obstacle, shapely.Geometry):
+        if obstacle.is_empty:
+            raise ValueError("obstacle geometry is empty")
+        return obstacle
+    raise ValueError("obstacle must be a CircleObstacle, a PolygonObstacle or a shapely geometry, "
+                     f"got {type(obstacle).__name__}")
 
 
-def obstacle_distance(obstacle: Circle | shapely.Geometry, points: np.ndarray) -> np.ndarray:
-    """Exact distance [m] from each of ``points`` (M, 2) to the obstacle (0 inside it)."""
+def obstacle_distance(obstacle: CircleObstacle | shapely.Geometry, points: np.ndarray) -> np.ndarray:
+    """Exact distance [m] from each of ``points`` (M, 2) to the obstacle (an
+    :func:`obstacle_shape`; 0 inside it)."""
     points = np.asarray(points, dtype=float).reshape(-1, 2)
-    if isinstance(obstacle, Circle):
-        return np.maximum(np.hypot(points[:, 0] - obstacle.cx, points[:, 1] - obstacle.cy) - obstacle.radius, 0.0)
+    if isinstance(obstacle, CircleObstacle):
+        cx, cy = obstacle.center
+        return np.maximum(np.hypot(points[:, 0] - cx, points[:, 1] - cy) - obstacle.radius, 0.0)
     return shapely.distance(obstacle, shapely.points(points))
 
 
@@ -109,20 +102,21 @@ class InflatedObstacle:
     (used for fast rasterisation), else ``None``."""
 
 
-def inflate(obstacle: Circle | shapely.Geometry, clearance: float, quad_segs: int = QUAD_SEGS) -> InflatedObstacle:
-    """Conservative offset of ``obstacle`` by ``clearance`` [m] (Minkowski sum with a disc).
+def inflate(obstacle: CircleObstacle | shapely.Geometry, clearance: float, quad_segs: int = QUAD_SEGS) -> InflatedObstacle:
+    """Conservative offset of ``obstacle`` (an :func:`obstacle_shape`) by ``clearance`` [m]
+    (Minkowski sum with a disc).
 
-    A :class:`Circle` becomes the regular ``4*quad_segs``-gon circumscribed about the offset
+    A :class:`CircleObstacle` becomes the regular ``4*quad_segs``-gon circumscribed about the offset
     circle; other geometries are buffered with round joins at ``clearance / cos(pi / (4 quad_segs))``
     so that every chord of every arc lies outside the true offset. ``clearance == 0`` returns a
     polygon geometry unchanged.
     """
     if not (math.isfinite(clearance) and clearance >= 0):
         raise ValueError(f"clearance must be a finite number >= 0, got {clearance!r}")
-    if isinstance(obstacle, Circle):
+    if isinstance(obstacle, CircleObstacle):
+        cx, cy = obstacle.center
         circum = (obstacle.radius + clearance) * _cover_factor(quad_segs)
-        return InflatedObstacle(regular_polygon(obstacle.cx, obstacle.cy, circum, 4 * quad_segs),
-                                (obstacle.cx, obstacle.cy, circum))
+        return InflatedObstacle(regular_polygon(cx, cy, circum, 4 * quad_segs), (cx, cy, circum))
     if clearance == 0:
         return InflatedObstacle(obstacle, None)
     grown = obstacle.buffer(clearance * _cover_factor(quad_segs), quad_segs=quad_segs)
@@ -160,13 +154,13 @@ class FreeSpace:
     Built once per planning query; never mutated afterwards.
 
     Args:
-        items: ``(obstacle, clearance [m])`` pairs; an obstacle as accepted by :func:`parse_obstacle`.
+        items: ``(obstacle, clearance [m])`` pairs; an obstacle as accepted by :func:`obstacle_shape`.
         arena: ``(width, height)`` [m].
         wall_clearance: distance kept from the walls [m].
         resolution: grid cell side h [m].
     """
 
-    def __init__(self, items: Iterable[tuple[Any, float]], arena: Sequence[float], wall_clearance: float,
+    def __init__(self, items: Iterable[tuple[PlannerObstacle, float]], arena: Sequence[float], wall_clearance: float,
                  resolution: float, quad_segs: int = QUAD_SEGS) -> None:
         width, height = _validate_arena(arena)
         if not (math.isfinite(resolution) and resolution > 0):
@@ -178,7 +172,7 @@ class FreeSpace:
         self.arena = (width, height)
         self.resolution = h = float(resolution)
         self.wall_clearance = float(wall_clearance)
-        self.inflated = [inflate(parse_obstacle(ob), float(c), quad_segs) for ob, c in items]
+        self.inflated = [inflate(obstacle_shape(ob), float(c), quad_segs) for ob, c in items]
         box = shapely.box(wall_clearance, wall_clearance, width - wall_clearance, height - wall_clearance)
         self.obstacle_union = shapely.union_all([o.polygon for o in self.inflated]) if self.inflated else None
         self.free = box if self.obstacle_union is None else box.difference(self.obstacle_union)

@@ -280,13 +280,13 @@ def tighten(space: FreeSpace, path: np.ndarray, passes: int = TIGHTEN_PASSES) ->
     return path
 
 
-def plan_path(start: Sequence[float], goal: Sequence[float], obstacles: Sequence = (), clearance: float = 0.2,
-              arena: Sequence[float] = (6.0, 6.0), resolution: float = 0.05, algorithm: str = "lazy") -> np.ndarray:
+def plan_path(start: Sequence[float], goal: Sequence[float], obstacles: Sequence, *, clearance: float,
+              arena: Sequence[float], resolution: float = 0.05, algorithm: str = "lazy") -> np.ndarray:
     """Any-angle collision-free path [m] from ``start`` to ``goal`` (METHOD.md section 3).
 
     Args:
         start, goal: ``(x, y)`` [m]; kept exactly (``path[0] == start``, ``path[-1] == goal``).
-        obstacles: scenario-schema dicts (``{"center", "radius"}`` or ``{"vertices"}``) or
+        obstacles: ``CircleObstacle`` / ``PolygonObstacle`` (``envs.transport.scenario``) or
             shapely geometries.
         clearance: distance [m] every segment keeps from every obstacle and from the walls.
         arena: ``(width, height)`` [m]; walls on the border of ``[0, W] x [0, H]``.

@@ -39,10 +39,10 @@ import shapely
 import shapely.affinity
 
 from envs.transport.angles import angle_between, wrap_angle
-from envs.transport.params import PAPER_ROBOT
+from envs.transport.scenario import CircleObstacle
 
 from .formation import ccw_vertices
-from .geometry import Circle, FreeSpace, inflate, obstacle_distance, parse_obstacle
+from .geometry import FreeSpace, PlannerObstacle, inflate, obstacle_distance, obstacle_shape
 from .theta_star import NoPathError, search, shortcut
 
 
@@ -137,7 +137,7 @@ class TransportReference:
 
 
 def _footprint(vertices: np.ndarray, points: np.ndarray, R: float) -> list[shapely.Geometry]:
-    discs = [inflate(Circle(float(p[0]), float(p[1]), R), 0.0).polygon for p in points]
+    discs = [inflate(CircleObstacle((float(p[0]), float(p[1])), R), 0.0).polygon for p in points]
     return [shapely.Polygon(vertices), *discs]
 
 
@@ -149,9 +149,9 @@ def _straight_clear(pieces: list[shapely.Geometry], shift: np.ndarray, obstacles
     if not shapely.box(margin, margin, width - margin, height - margin).covers(swept):
         return False
     for ob in obstacles:
-        ob = parse_obstacle(ob)
-        if isinstance(ob, Circle):
-            if swept.distance(shapely.Point(ob.cx, ob.cy)) < ob.radius + margin:
+        ob = obstacle_shape(ob)
+        if isinstance(ob, CircleObstacle):
+            if swept.distance(shapely.Point(*ob.center)) < ob.radius + margin:
                 return False
         elif swept.distance(ob) < margin:
             return False
@@ -320,9 +320,8 @@ def _lateral_extent(pts: np.ndarray, c0: np.ndarray, path: np.ndarray) -> float:
 
 
 def plan_transport(formation_points: np.ndarray, object_vertices: Sequence[Sequence[float]], goal: Sequence[float],
-                   obstacles: Sequence = (), arena: Sequence[float] = (6.0, 6.0),
-                   robot_radius: float = PAPER_ROBOT.radius, v_max: float = PAPER_ROBOT.v_max,
-                   omega_max: float = PAPER_ROBOT.omega_max, resolution: float = 0.05,
+                   obstacles: Sequence[PlannerObstacle], arena: Sequence[float], robot_radius: float,
+                   v_max: float, omega_max: float, resolution: float = 0.05,
                    params: TransportParams = DEFAULT_TRANSPORT, lead_in: Sequence[float] | None = None) -> TransportReference:
     """Time-parameterised reference of the rigid formation from its current pose to ``goal``.
 
@@ -337,8 +336,10 @@ def plan_transport(formation_points: np.ndarray, object_vertices: Sequence[Seque
         formation_points: (3, 2) robot positions in robot order [m] (at their proper points).
         object_vertices: the object's corners [m], any winding.
         goal: target of the object's centroid [m].
-        obstacles: scenario-schema obstacles; arena: ``(width, height)`` [m].
-        robot_radius, v_max, omega_max: R [m], speed [m/s] and turn-rate [rad/s] limits.
+        obstacles: ``CircleObstacle`` / ``PolygonObstacle`` (``envs.transport.scenario``) or
+            shapely geometries; arena: ``(width, height)`` [m].
+        robot_radius, v_max, omega_max: the robots' R [m], speed [m/s] and turn-rate [rad/s]
+            limits (``RobotParams``: the env's ``snapshot().robot_params``).
 
     Raises:
         NoPathError: no path for the footprint, or a corner too sharp to smooth (module docstring).
@@ -389,7 +390,7 @@ def plan_transport(formation_points: np.ndarray, object_vertices: Sequence[Seque
     if len(path) > 2:
         centre = np.column_stack([x, y])
         for ob in obstacles:
-            if float(np.min(obstacle_distance(parse_obstacle(ob), centre))) < rho:
+            if float(np.min(obstacle_distance(obstacle_shape(ob), centre))) < rho:
                 raise NoPathError("smoothed transport corners cut within the footprint's radius of an obstacle")
         if np.min(np.concatenate([x, y, arena[0] - x, arena[1] - y])) < rho:
             raise NoPathError("smoothed transport corners cut within the footprint's radius of a wall")

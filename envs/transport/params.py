@@ -67,11 +67,6 @@ class RobotParams:
         """Largest forward force, both wheels at tau_max: 2 tau_max / r [N]."""
         return 2.0 * self.tau_max / self.wheel_radius
 
-    @property
-    def max_yaw_torque(self) -> float:
-        """Largest yaw torque, wheels at +-tau_max: 2 b tau_max / r [N m]."""
-        return 2.0 * self.half_axle * self.tau_max / self.wheel_radius
-
 
 PAPER_ROBOT = RobotParams()
 """The paper's robot (Section 5) with the project's radius, torque limit and traction."""

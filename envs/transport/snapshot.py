@@ -49,7 +49,8 @@ class Snapshot:
     object_friction: float
     """Object-ground Coulomb coefficient [-]."""
     obstacles: tuple[Obstacle, ...]
-    """Static obstacles (``CircleObstacle`` / ``PolygonObstacle``), world frame."""
+    """Static obstacles (``CircleObstacle`` / ``PolygonObstacle``), world frame; the planner
+    (``controllers.planning``) takes them as they are."""
     arena: tuple[float, float]
     """(width, height) [m]; walls on the border, origin at the lower-left corner."""
     goal: np.ndarray
@@ -60,10 +61,6 @@ class Snapshot:
     """Robot physical parameters and limits."""
     collisions: int
     """New robot/object contacts with obstacles or walls since reset."""
-
-    def obstacle_dicts(self) -> list[dict]:
-        """Obstacles in the scenario schema's dict format (the planner's input)."""
-        return [obstacle.to_dict() for obstacle in self.obstacles]
 
 
 def frozen_array(values, dtype=float) -> np.ndarray:

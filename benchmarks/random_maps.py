@@ -1,6 +1,7 @@
-"""Seeded random maps for measuring the planners (tests and ``experiments/bench_planning.py``).
+"""Seeded random maps for measuring the planners (tests and ``bench_planning``).
 
-A map is a 6 m x 6 m arena (by default) with random discs and random convex polygons, and a
+A map is a 6 m x 6 m arena (by default) with random discs and random convex polygons (the
+scenario's typed ``CircleObstacle`` / ``PolygonObstacle``), and a
 start and a goal at least ``min_separation`` apart in free space. ``min_gap`` rejects maps in
 which two inflated obstacles (or an inflated obstacle and the shrunk wall) leave a gap narrower
 than ``min_gap`` but wider than zero: an exact planner threads such slivers, a grid planner at
@@ -15,7 +16,9 @@ import math
 import numpy as np
 import shapely
 
-from .geometry import FreeSpace, inflate, parse_obstacle
+from controllers.planning.geometry import FreeSpace, inflate, obstacle_shape
+from envs.transport.geometry import as_counter_clockwise
+from envs.transport.scenario import CircleObstacle, Obstacle, PolygonObstacle
 
 
 @dataclasses.dataclass(frozen=True)
@@ -62,8 +65,8 @@ def _gap_ok(candidate: shapely.Geometry, others: list[shapely.Geometry], box: sh
     return True
 
 
-def random_map(rng: np.random.Generator, params: RandomMapParams = BENCH_MAPS) -> tuple[list[dict], np.ndarray, np.ndarray]:
-    """``(obstacles, start, goal)``: scenario-schema obstacle dicts and two points [m].
+def random_map(rng: np.random.Generator, params: RandomMapParams = BENCH_MAPS) -> tuple[list[Obstacle], np.ndarray, np.ndarray]:
+    """``(obstacles, start, goal)``: typed obstacles (polygons counter-clockwise) and two points [m].
 
     Every draw comes from ``rng``. Retries obstacles that would leave a sliver gap and start/goal
     pairs that are not in free space or too close together.
@@ -72,7 +75,7 @@ def random_map(rng: np.random.Generator, params: RandomMapParams = BENCH_MAPS) -
     c = params.clearance
     box = shapely.box(c, c, width - c, height - c)
     lo, hi = params.radius_range
-    obstacles: list[dict] = []
+    obstacles: list[Obstacle] = []
     inflated: list[shapely.Geometry] = []
     attempts = 0
     while len(obstacles) < params.n_obstacles:
@@ -81,7 +84,7 @@ def random_map(rng: np.random.Generator, params: RandomMapParams = BENCH_MAPS) -
             raise ValueError(f"could not place {params.n_obstacles} obstacles with these parameters")
         centre = rng.uniform((0.3, 0.3), (width - 0.3, height - 0.3))
         if rng.random() < 0.5:
-            ob = {"center": centre.tolist(), "radius": float(rng.uniform(lo, hi))}
+            ob: Obstacle = CircleObstacle((float(centre[0]), float(centre[1])), float(rng.uniform(lo, hi)))
         else:
             k = int(rng.integers(3, 7))
             ang = rng.uniform(0.0, 2.0 * math.pi, k)
@@ -89,8 +92,8 @@ def random_map(rng: np.random.Generator, params: RandomMapParams = BENCH_MAPS) -
             hull = shapely.MultiPoint(centre + np.column_stack([rad * np.cos(ang), rad * np.sin(ang)])).convex_hull
             if not isinstance(hull, shapely.Polygon) or hull.area < 0.01:
                 continue
-            ob = {"vertices": np.asarray(hull.exterior.coords)[:-1].tolist()}
-        poly = inflate(parse_obstacle(ob), c).polygon
+            ob = PolygonObstacle(as_counter_clockwise(np.asarray(hull.exterior.coords)[:-1]))
+        poly = inflate(obstacle_shape(ob), c).polygon
         if not _gap_ok(poly, inflated, box, params.min_gap):
             continue
         obstacles.append(ob)
