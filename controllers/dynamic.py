@@ -77,7 +77,7 @@ class AdaptiveISMC:
     State per robot: the integral of e_V [m, rad], c_hat, the previous V_d and the filtered
     dV_d/dt. ``reset()`` clears it. Example::
 
-        ctrl = AdaptiveISMC(TUNED.dynamic, robot=PAPER_ROBOT, n_robots=3)
+        ctrl = AdaptiveISMC(TUNED.dynamic, robot=snapshot.robot_params, n_robots=3)
         ctrl.reset()
         tau = ctrl.step(V_d, V, 0.1)   # (3, 2) [N m], column 0 right wheel, column 1 left wheel
     """

@@ -29,7 +29,6 @@ def run_expert(scenario: str, mode: str, seed: int = 0, env=None, robot: RobotPa
     return env, policy, info
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("mode", ["torque", "velocity"])
 @pytest.mark.parametrize("scenario", ["paper_convex", "paper_concave"])
 def test_expert_solves_the_paper_runs(scenario, mode):
@@ -48,12 +47,34 @@ def test_expert_solves_the_paper_runs(scenario, mode):
     assert np.hypot(*(np.array(env.scenario.robots)[:, :2] - policy.plans[0].proper_points).T).min() > 0.5
 
 
+@pytest.mark.parametrize("mode", ["velocity", "torque"])
+@pytest.mark.parametrize("scenario", ["paper_convex", "paper_concave"])
+def test_doubled_speed_limits_reach_the_expert_and_its_controllers(scenario, mode):
+    # With v_max = 0.16 m/s and omega_max = 1.24 rad/s every reference, the kinematic SMC's
+    # saturation and the velocity-mode action scale are the robot's: the expert solves both paper
+    # runs in both modes, with the same single plan, clearly sooner than at the paper's limits
+    # (measured 53.0 / 52.9 s against 70.0 / 69.9 s convex, 74.0 / 73.9 s against 111.1 s
+    # concave, velocity / torque; the references' acceleration bounds keep it from halving).
+    # Torque mode needs no more than tau_max = 1 N m for it: the robots' top speed is not the
+    # limit, the 0.02 m/s^2 transport acceleration is.
+    base_env, base, base_info = run_expert(scenario, mode)
+    env, policy, info = run_expert(scenario, mode, robot=FAST_ROBOT)
+    assert base_info["is_success"] and info["is_success"]
+    snap = env.snapshot()
+    assert snap.robot_params == FAST_ROBOT and snap.collisions == 0 and policy.replans == 0
+    assert [p.kind for p in policy.plans] == [p.kind for p in base.plans]
+    assert snap.time < 0.8 * base_env.snapshot().time
+    # The commands really use the doubled limits: above the paper's 0.08 m/s, never above 0.16.
+    speeds = np.abs(np.array([row["command"][:, 0] for row in policy.log]))
+    assert speeds.max() > 1.2 * PAPER_ROBOT.v_max and speeds.max() <= FAST_ROBOT.v_max + 1e-12
+
+
 @pytest.mark.slow
 def test_expert_solves_a_sample_of_unseen_random_scenarios():
     # Seeds 5000-5009 were never used in development (docs/expert.md: 0-299 were). An episode is
     # deterministic (same seed, same result), so the count is exact.
     solved = [bool(run_expert("random", "torque", seed)[2].get("is_success", False)) for seed in range(5000, 5010)]
-    assert solved == SOLVED_5000, solved
+    assert solved == [True] * 10, solved
 
 
 class SnapshotOnly:
@@ -114,6 +135,10 @@ def test_expert_params_are_validated():
         ExpertParams(preset="fast")
     with pytest.raises(ValueError, match="drift_distance"):
         ExpertParams(drift_distance=0.0)
+    with pytest.raises(ValueError, match="strategy"):
+        ExpertParams(strategy={"resolution": 0.05})
+    with pytest.raises(ValueError, match="StrategyParams.resolution"):
+        ExpertParams(strategy=StrategyParams(resolution=0.0))
     with pytest.raises(TypeError, match="snapshot"):
         ExpertPolicy(object())
 

@@ -143,6 +143,7 @@ def test_bad_input_is_a_value_error():
         plan_path((1, 1), (2, 2), [], clearance=0.2, arena=ARENA, resolution=0.0)
 
 
+@pytest.mark.slow
 def test_quality_and_clearance_over_50_random_maps():
     """Mean <= 1.01 x and worst <= 1.03 x the visibility-graph optimum, every path clear; Lazy
     Theta* matches Theta*'s quality with fewer line-of-sight checks."""

@@ -23,6 +23,7 @@ def short_run(tmp_path_factory):
     return out, json.loads((out / "tracking.json").read_text())
 
 
+@pytest.mark.slow
 def test_writes_every_preset_run_and_robot(short_run):
     out, report = short_run
     assert report["settings"]["duration_s"] == reproduce_paper.SHORT_DURATION
@@ -39,6 +40,7 @@ def test_writes_every_preset_run_and_robot(short_run):
             assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10_000
 
 
+@pytest.mark.slow
 def test_on_reference_start_stays_within_the_papers_scale(short_run):
     # Starting at the proper points at rest under a ramped reference, every robot stays within
     # the paper's +-5e-3 (leader and follower 2) in the first 3 s.
@@ -50,6 +52,7 @@ def test_on_reference_start_stays_within_the_papers_scale(short_run):
                 assert metrics["peak_heading_error_rad"] < 5e-3
 
 
+@pytest.mark.slow
 def test_offset_runs_start_at_the_stated_offsets(short_run):
     _, report = short_run
     for i, (along, left, heading) in enumerate(START_OFFSETS):
@@ -89,6 +92,7 @@ def short_env_run(tmp_path_factory):
     return out, json.loads((out / "env_tracking.json").read_text())
 
 
+@pytest.mark.slow
 def test_env_mode_writes_both_runs_figures_and_json(short_env_run):
     out, report = short_env_run
     assert report["mode"] == "env"
@@ -105,6 +109,7 @@ def test_env_mode_writes_both_runs_figures_and_json(short_env_run):
             assert pixels.ndim == 3 and np.ptp(pixels[..., :3]) > 0.5  # not one colour
 
 
+@pytest.mark.slow
 def test_env_short_mode_stops_after_the_stated_transport_steps(short_env_run):
     _, report = short_env_run
     for result in report["results"].values():
