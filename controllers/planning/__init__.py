@@ -7,7 +7,12 @@
 - :func:`plan_approach` collision-free timed approaches to the proper points (``approach``);
 - :func:`plan_transport` the rigid formation's time-parameterised reference (``transport``).
 
-No simulator imports: shapely, numpy, networkx and heapq only.
+``strategy`` (not re-exported here) combines them into the expert's calculate phase:
+``strategy.make_plan(snapshot, StrategyParams, failures) -> Plan``. Obstacles are the scenario's
+typed ``CircleObstacle`` / ``PolygonObstacle`` (or shapely geometries); robot limits and the arena
+are required arguments everywhere.
+
+No simulator imports: shapely, numpy, networkx and heapq, plus the scenario's plain obstacle types.
 """
 
 from .approach import ApproachPlan, plan_approach
