@@ -75,7 +75,7 @@ def pipeline(n_scenarios: int, seed: int) -> None:
 
     from controllers.planning import assign_robots, plan_approach, plan_transport, proper_points
     from envs.transport.params import PAPER_ROBOT
-    from envs.transport.scenario import random_scenario
+    from envs.transport.generator import random_scenario
 
     R = PAPER_ROBOT.radius
     rng = np.random.default_rng(seed)

@@ -17,8 +17,9 @@ from collections import Counter
 
 import numpy as np
 
+from envs.transport.generator import random_scenario
 from envs.transport.params import PAPER_ROBOT
-from envs.transport.scenario import load_scenario, random_scenario
+from envs.transport.scenario import load_scenario
 
 
 def main() -> None:

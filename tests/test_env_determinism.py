@@ -11,6 +11,8 @@ import numpy as np
 import pytest
 
 from envs import transport_v0
+from envs.transport import world as world_module
+from envs.transport.generator import DEFAULT_RANDOM_PARAMS, RandomScenarioParams, random_scenario
 from envs.transport.world import World
 from tests.conftest import ACTION_MODES
 
@@ -53,6 +55,27 @@ def test_random_scenario_depends_on_seed_only():
     assert env.scenario != first
 
 
+def test_generator_params_shape_every_reset_and_survive_pickling():
+    params = RandomScenarioParams(kinds=("L",), max_obstacles=0, arena=(5.0, 4.0))
+    env = transport_v0.parallel_env(scenario="random", generator=params)
+    assert env.generator is params
+    for seed in range(3):
+        env.reset(seed=seed)
+        assert env.scenario.kind == "L" and env.scenario.obstacles == () and env.scenario.arena == (5.0, 4.0)
+        assert env.scenario == random_scenario(np.random.default_rng(seed), robot_radius=env.robot.radius,
+                                               params=params)
+    clone = pickle.loads(pickle.dumps(env))
+    assert clone.generator == params
+    a = rollout(env, seed=4, steps=30)
+    b = rollout(clone, seed=4, steps=30)
+    assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
+    # Without the argument the env draws from DEFAULT_RANDOM_PARAMS, as random_scenario does.
+    default = transport_v0.parallel_env(scenario="random")
+    assert default.generator == DEFAULT_RANDOM_PARAMS
+    default.reset(seed=0)
+    assert default.scenario == random_scenario(np.random.default_rng(0), robot_radius=default.robot.radius)
+
+
 def test_reset_is_a_fresh_start():
     env = transport_v0.parallel_env(scenario="paper_convex")
     a = rollout(env, seed=0, steps=50)
@@ -91,18 +114,31 @@ def test_pickle_round_trip_through_subprocess(tmp_path):
     assert np.array_equal(obs, child["obs"]) and np.array_equal(rew, child["rew"])
 
 
-@pytest.mark.parametrize("velocity_mode", [False, True])
-def test_fast_physics_path_equals_public_api(velocity_mode):
-    env = transport_v0.parallel_env(scenario="paper_concave")
-    env.reset(seed=0)
-    worlds = [World(env.scenario, env.robot, env.physics, fast=f) for f in (True, False)]
+def _world_trajectory(env, fast: bool, velocity_mode: bool, steps: int = 200):
+    """The world's robot and object states after each of ``steps`` seeded random commands."""
+    world = World(env.scenario, env.robot, env.physics, fast=fast)
     rng = np.random.default_rng(0)
     scale = np.array([env.robot.v_max, env.robot.omega_max]) if velocity_mode else env.robot.tau_max
-    for _ in range(200):
-        command = rng.uniform(-1, 1, (3, 2)) * scale
-        for w in worlds:
-            w.step(command, velocity_mode=velocity_mode)
-    (p0, v0, w0), (p1, v1, w1) = (w.robot_state() for w in worlds)
-    assert np.array_equal(p0, p1) and np.array_equal(v0, v1) and np.array_equal(w0, w1)
-    assert np.array_equal(worlds[0].object_state()[0], worlds[1].object_state()[0])
-    assert np.abs(p0[:, :2] - np.array(env.scenario.robots)[:, :2]).max() > 0.05
+    states = []
+    for _ in range(steps):
+        world.step(rng.uniform(-1, 1, (3, 2)) * scale, velocity_mode=velocity_mode)
+        states.append(np.concatenate([*(a.ravel() for a in world.robot_state()), *world.object_state()]))
+    return world, np.array(states)
+
+
+@pytest.mark.parametrize("velocity_mode", [False, True])
+def test_fast_physics_path_equals_public_api(velocity_mode, monkeypatch):
+    assert world_module.FAST_PATH_PROBLEM is None, world_module.FAST_PATH_PROBLEM
+    env = transport_v0.parallel_env(scenario="paper_concave")
+    env.reset(seed=0)
+    fast_world, fast = _world_trajectory(env, True, velocity_mode)
+    assert fast_world.fast
+    # fast=False must not touch the private handles (stepping nor reading): run it with them gone,
+    # and also a fast=True world that finds them gone (it falls back to the public path).
+    monkeypatch.setattr(world_module, "_FAST", None)
+    public_world, public = _world_trajectory(env, False, velocity_mode)
+    fallback_world, fallback = _world_trajectory(env, True, velocity_mode)
+    assert not public_world.fast and not fallback_world.fast
+    assert np.array_equal(fast, public) and np.array_equal(fast, fallback)  # every step, bit for bit
+    moved = np.abs(fast[-1, :9].reshape(3, 3)[:, :2] - np.array(env.scenario.robots)[:, :2]).max()
+    assert moved > 0.05

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from envs import transport_v0
+from envs.transport.generator import DEFAULT_RANDOM_PARAMS, RandomScenarioParams
 from tests.conftest import open_scenario
 
 GOOD = {"robot_0": np.array([0.3, -0.2]), "robot_1": np.array([0.5, 0.5]), "robot_2": np.array([-0.1, 0.4])}
@@ -81,3 +82,16 @@ def test_invalid_scenario_raises_at_construction():
         transport_v0.parallel_env(scenario={**open_scenario(), "wind": 3})
     with pytest.raises(ValueError):
         transport_v0.parallel_env(scenario="no_such_scenario")
+
+
+def test_generator_params_are_checked_and_need_the_random_scenario():
+    with pytest.raises(TypeError, match="generator must be a RandomScenarioParams or None, got dict"):
+        transport_v0.parallel_env(scenario="random", generator={"max_obstacles": 0})
+    # Given with a fixed scenario they would be silently unused: an error instead.
+    with pytest.raises(ValueError, match="generator params apply only to scenario='random'.*'paper_convex'"):
+        transport_v0.parallel_env(scenario="paper_convex", generator=RandomScenarioParams())
+    with pytest.raises(ValueError, match="generator params apply only.*a dict"):
+        transport_v0.parallel_env(scenario=open_scenario(), generator=DEFAULT_RANDOM_PARAMS)
+    # Bad params fail in their own dataclass, naming the field.
+    with pytest.raises(ValueError, match="RandomScenarioParams.max_obstacles"):
+        transport_v0.parallel_env(scenario="random", generator=RandomScenarioParams(max_obstacles=-1))

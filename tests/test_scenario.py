@@ -1,4 +1,5 @@
-"""Scenario schema, validation, built-ins and the random generator (envs/transport/scenario.py)."""
+"""Scenario schema, validation and built-ins (envs/transport/scenario.py), and the random
+generator (envs/transport/generator.py)."""
 
 from __future__ import annotations
 
@@ -15,20 +16,18 @@ import yaml
 from shapely.geometry import LineString, Point, Polygon
 
 from envs.transport import geometry
+from envs.transport.generator import DEFAULT_RANDOM_PARAMS, RandomScenarioParams, random_scenario
 from envs.transport.params import PAPER_ROBOT
 from envs.transport.scenario import (
     BUILTIN_NAMES,
     DEFAULT_DENSITY,
     DEFAULT_FRICTION,
     DEFAULT_GOAL_TOLERANCE,
-    DEFAULT_RANDOM_PARAMS,
     RANDOM_KINDS,
     CircleObstacle,
     PolygonObstacle,
-    RandomScenarioParams,
     Scenario,
     load_scenario,
-    random_scenario,
 )
 
 R = PAPER_ROBOT.radius
@@ -488,7 +487,8 @@ def test_random_params_kinds_restrict_the_draw():
 
 
 @pytest.mark.parametrize("changes, pattern", [
-    ({"margin": 0.1}, r"margin must be >= 0.15"),
+    ({"margin": -0.01}, r"margin must be finite and >= 0"),
+    ({"margin": math.inf}, r"margin must be finite and >= 0"),
     ({"kinds": ("blob",)}, r"kinds must be a non-empty subset"),
     ({"object_size": (1.0, 0.4)}, r"object_size must be a range"),
     ({"convex_corners": (2, 8)}, r"convex_corners must be a range"),
@@ -512,7 +512,7 @@ def test_random_impossible_and_crowded_params():
 def test_generator_reachability_guard_rejects_a_walled_in_robot():
     # The generator's own check (rarely binding with the default params) must reject a start
     # that is cut off from the object, and accept the same start once the wall has a gap.
-    from envs.transport import scenario as module
+    from envs.transport import generator as module
 
     params = DEFAULT_RANDOM_PARAMS
     body = Polygon(BASE["object"]["vertices"])

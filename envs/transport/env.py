@@ -15,7 +15,8 @@ from pettingzoo import ParallelEnv
 from .angles import wrap_angle
 from .observation import ObservationParams, RangeSensor, agent_layout, perimeter_points, state_layout
 from .params import PAPER_ROBOT, RobotParams
-from .scenario import Scenario, load_scenario, random_scenario
+from .generator import DEFAULT_RANDOM_PARAMS, RandomScenarioParams, random_scenario
+from .scenario import Scenario, load_scenario
 from .snapshot import Snapshot, frozen_array
 from .world import PhysicsParams, World
 
@@ -109,7 +110,8 @@ class TransportEnv(ParallelEnv, EzPickle):
 
     ## Starting State
     The scenario's robot poses, the object at rest at its vertices. ``scenario="random"`` draws
-    a new solvable scenario on every reset from the env's ``np_random``.
+    a new solvable scenario on every reset from the env's ``np_random``
+    (``envs.transport.generator.random_scenario`` with the ``generator`` argument's params).
 
     ## Episode End
     * Termination (all agents, ``infos[a]["is_success"] = True``): the object's centroid is
@@ -137,7 +139,14 @@ class TransportEnv(ParallelEnv, EzPickle):
         {a: env.action_space(a).sample() for a in env.agents})
     ```
     * ``scenario``: a built-in name (``"paper_convex"``, ``"paper_concave"``, ``"random"``), a
-      path to a YAML file, or a dict in the schema of ``envs/transport/scenario.py``.
+      path to a YAML file, a dict in the schema of ``envs/transport/scenario.py``, or a
+      ``Scenario``.
+    * ``generator``: the random generator's parameters, a ``RandomScenarioParams``
+      (``envs.transport.generator``: arena, object kinds and sizes, obstacle count, clearance
+      margin, corridor shape, ...), used on every reset of ``scenario="random"``. ``None``
+      (default) means ``DEFAULT_RANDOM_PARAMS``. Given with any other scenario it raises
+      ``ValueError`` (a fixed scenario draws nothing). Example:
+      ``transport_v0.parallel_env(scenario="random", generator=RandomScenarioParams(max_obstacles=0))``.
     * ``action_mode``: ``"torque"`` (default) or ``"velocity"``.
     * ``render_mode``: ``None``, ``"human"`` or ``"rgb_array"`` (pygame-ce, imported lazily).
     * ``max_cycles``: truncation step count.
@@ -162,7 +171,7 @@ class TransportEnv(ParallelEnv, EzPickle):
 
     def __init__(
         self,
-        scenario: str | os.PathLike | dict = "paper_concave",
+        scenario: str | os.PathLike | dict | Scenario = "paper_concave",
         action_mode: str = "torque",
         render_mode: str | None = None,
         max_cycles: int = DEFAULT_MAX_CYCLES,
@@ -170,10 +179,11 @@ class TransportEnv(ParallelEnv, EzPickle):
         physics: PhysicsParams = PhysicsParams(),
         observation: ObservationParams = ObservationParams(),
         reward: RewardWeights = RewardWeights(),
+        generator: RandomScenarioParams | None = None,
     ):
         EzPickle.__init__(self, scenario=scenario, action_mode=action_mode, render_mode=render_mode,
                           max_cycles=max_cycles, robot=robot, physics=physics, observation=observation,
-                          reward=reward)
+                          reward=reward, generator=generator)
         if action_mode not in ACTION_MODES:
             raise ValueError(f"action_mode must be one of {ACTION_MODES}, got {action_mode!r}")
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -193,6 +203,15 @@ class TransportEnv(ParallelEnv, EzPickle):
         self.reward_weights = reward
         self.scenario_spec = scenario
         self.random_scenarios = isinstance(scenario, str) and scenario == "random"
+        if generator is not None and not isinstance(generator, RandomScenarioParams):
+            raise TypeError(f"generator must be a RandomScenarioParams or None, got {type(generator).__name__}")
+        if generator is not None and not self.random_scenarios:
+            label = repr(scenario) if isinstance(scenario, (str, os.PathLike)) else f"a {type(scenario).__name__}"
+            raise ValueError(f"generator params apply only to scenario='random'; scenario {label} is fixed "
+                             "and draws nothing: drop generator= or pass scenario='random'")
+        self.generator = generator if generator is not None else DEFAULT_RANDOM_PARAMS
+        """The random generator's params (``DEFAULT_RANDOM_PARAMS`` unless given); used only for
+        ``scenario="random"``."""
         # A fixed scenario is loaded (and validated) once, here.
         self._fixed_scenario = None if self.random_scenarios else load_scenario(scenario, robot_radius=robot.radius)
         self.possible_agents = list(AGENTS)
@@ -234,8 +253,8 @@ class TransportEnv(ParallelEnv, EzPickle):
     def reset(self, seed: int | None = None, options: dict | None = None):
         if seed is not None:
             self._np_random, _ = seeding.np_random(seed)
-        scenario = random_scenario(self.np_random, robot_radius=self.robot.radius) if self.random_scenarios \
-            else self._fixed_scenario
+        scenario = random_scenario(self.np_random, robot_radius=self.robot.radius, params=self.generator) \
+            if self.random_scenarios else self._fixed_scenario
         self.scenario = scenario
         self.world = World(scenario, self.robot, self.physics)
         self._goal = np.array(scenario.goal, dtype=float)

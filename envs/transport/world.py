@@ -15,9 +15,13 @@ Top-down, gravity 0. Units are SI throughout: metres, seconds, kilograms, radian
 * Obstacles and walls: static circles/polygons and four thick wall boxes outside the arena.
 
 Speed: the substep loop is the hot path (10 substeps per 0.1 s control step). It talks to
-Chipmunk through pymunk's cffi handles (``pymunk._chipmunk.lib``) with plain Python floats,
-which costs about what setting one velocity per robot through pymunk's public API does. The
-public-API path is kept (``fast=False``) and a test checks the two give bitwise-identical
+Chipmunk through pymunk's cffi handles (``pymunk._chipmunk.lib`` and the raw pointers
+``Body._body``, ``Space._space``) with plain Python floats, which costs about what setting one
+velocity per robot through pymunk's public API does. Those handles are private pymunk API: they
+are looked up once, guarded, at import (``FAST_PATH_PROBLEM`` says why they are unavailable,
+else is None). Without them ``World(fast=True)`` runs the public-API path, which gives the same
+numbers about 2x slower, and ``World.fast`` is False. ``fast=False`` uses only the public API,
+in the substep loop and in ``robot_state``; a test checks the two paths give bitwise-identical
 trajectories.
 """
 
@@ -30,7 +34,6 @@ import numpy as np
 import pymunk
 import shapely
 from pymunk import autogeometry
-from pymunk._chipmunk import lib as _cp
 from shapely.geometry import Polygon
 
 from .params import GRAVITY, RobotParams
@@ -185,8 +188,28 @@ def _substeps(space, handles, accessors, items, servo, substeps: int, dt: float,
         step(space, dt)
 
 
-_FAST = (_cp.cpBodyGetAngle, _cp.cpBodyGetVelocity, _cp.cpBodyGetAngularVelocity,
-         _cp.cpBodySetVelocity, _cp.cpBodySetAngularVelocity, _cp.cpSpaceStep)
+def _private_chipmunk() -> tuple[tuple | None, str | None]:
+    """The fast path's accessors and readers (Chipmunk's cffi functions, which act on the raw
+    ``Body._body`` / ``Space._space`` pointers), or None and why they are unavailable."""
+    try:
+        from pymunk._chipmunk import lib
+
+        for owner, handle in ((pymunk.Space(), "_space"), (pymunk.Body(1.0, 1.0), "_body")):
+            if not hasattr(owner, handle):
+                raise AttributeError(f"{type(owner).__name__} has no {handle!r}")
+        accessors = (lib.cpBodyGetAngle, lib.cpBodyGetVelocity, lib.cpBodyGetAngularVelocity,
+                     lib.cpBodySetVelocity, lib.cpBodySetAngularVelocity, lib.cpSpaceStep)
+        readers = (lib.cpBodyGetPosition, lib.cpBodyGetAngle, lib.cpBodyGetVelocity,
+                   lib.cpBodyGetAngularVelocity)
+    except (ImportError, AttributeError) as error:
+        return None, (f"pymunk {pymunk.version} lacks the private Chipmunk handles of the fast "
+                      f"path ({type(error).__name__}: {error}); World uses the public API")
+    return (accessors, readers), None
+
+
+_FAST, FAST_PATH_PROBLEM = _private_chipmunk()
+"""``_FAST``: (substep accessors, ``robot_state`` readers) on raw Chipmunk pointers, or None.
+``FAST_PATH_PROBLEM``: None when the fast path is available, else why not (a sentence)."""
 
 
 def _set_velocity(body, value):
@@ -208,15 +231,17 @@ class World:
         scenario: a validated scenario.
         robot: robot parameters (all three robots share them).
         physics: time stepping settings.
-        fast: use the cffi fast path in the substep loop (default); ``False`` uses only pymunk's
-            public API (same numbers, about 2x slower).
+        fast: use the cffi fast path in the substep loop and ``robot_state`` (default) when
+            pymunk has its private handles (else the public path, see ``FAST_PATH_PROBLEM``);
+            ``False`` uses only pymunk's public API (same numbers, about 2x slower).
     """
 
     def __init__(self, scenario: Scenario, robot: RobotParams, physics: PhysicsParams, fast: bool = True):
         self.scenario = scenario
         self.robot = robot
         self.physics = physics
-        self.fast = fast
+        self.fast = bool(fast) and _FAST is not None
+        """Whether this world runs the fast path (False when asked not to or unavailable)."""
         space = pymunk.Space()
         space.gravity = (0.0, 0.0)
         space.iterations = physics.solver_iterations
@@ -305,7 +330,7 @@ class World:
             self.space.add(body, shape)
             self.robot_bodies.append(body)
             self.robot_shapes.append(shape)
-        self._robot_ptrs = [b._body for b in self.robot_bodies]
+        self._robot_ptrs = [b._body for b in self.robot_bodies] if self.fast else None
         self._servo_integrals = [[0.0, 0.0] for _ in self.robot_bodies]
         self._robot_index = {shape: i for i, shape in enumerate(self.robot_shapes)}
 
@@ -388,7 +413,7 @@ class World:
             items = [(i, (t1 + t2) / (r * m) * dt, b * (t1 - t2) / (r * inertia) * dt) for i, (t1, t2) in enumerate(cmd)]
             servo = None
         if self.fast:
-            _substeps(self.space._space, self._robot_ptrs, _FAST, items, servo, self.physics.substeps, dt, lateral_max)
+            _substeps(self.space._space, self._robot_ptrs, _FAST[0], items, servo, self.physics.substeps, dt, lateral_max)
         else:
             _substeps(self.space, self.robot_bodies, _PUBLIC, items, servo, self.physics.substeps, dt, lateral_max)
 
@@ -396,11 +421,15 @@ class World:
     def robot_state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Robot poses (3, 3) [x, y, theta], world velocities (3, 2) [m/s] and yaw rates (3,)
         [rad/s]. theta is the body angle, not wrapped."""
-        get_pos, get_angle, get_vel, get_w = _cp.cpBodyGetPosition, _cp.cpBodyGetAngle, _cp.cpBodyGetVelocity, _cp.cpBodyGetAngularVelocity
-        rows = []
-        for p in self._robot_ptrs:
-            pos, vel = get_pos(p), get_vel(p)
-            rows.append((pos.x, pos.y, get_angle(p), vel.x, vel.y, get_w(p)))
+        if self.fast:
+            get_pos, get_angle, get_vel, get_w = _FAST[1]
+            rows = []
+            for p in self._robot_ptrs:
+                pos, vel = get_pos(p), get_vel(p)
+                rows.append((pos.x, pos.y, get_angle(p), vel.x, vel.y, get_w(p)))
+        else:
+            rows = [(b.position.x, b.position.y, b.angle, b.velocity.x, b.velocity.y, b.angular_velocity)
+                    for b in self.robot_bodies]
         data = np.array(rows)
         return data[:, :3], data[:, 3:5], data[:, 5]
 
