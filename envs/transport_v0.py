@@ -4,8 +4,10 @@ The versioned face of the environment (see ``envs.transport.env.TransportEnv`` f
 contract)::
 
     from envs import transport_v0
+    from envs.transport.generator import RandomScenarioParams
     env = transport_v0.parallel_env(scenario="paper_concave", action_mode="torque")
     aec = transport_v0.env(scenario="random")
+    few = transport_v0.parallel_env(scenario="random", generator=RandomScenarioParams(max_obstacles=1))
 """
 
 from __future__ import annotations

@@ -219,10 +219,13 @@ def test_contacts_do_not_let_a_robot_sink_in(target):
     world = make_world(robots=robots, object={"vertices": [[4.8, 4.8], [5.4, 4.8], [5.4, 5.4], [4.8, 5.4]], "mass": 30.0})
     tau = np.zeros((3, 2))
     tau[0] = [RP.tau_max, RP.tau_max]
-    worst = 0.0
+    gaps = []
     for _ in range(30):
         world.step(tau, velocity_mode=False)
         x, y = world.robot_bodies[0].position
-        gap = x - RP.radius if target == "wall" else world.object_body.position.y - 0.3 - (y + RP.radius)
-        worst = min(worst, gap)
-    assert -0.01 < worst <= 0.0
+        gaps.append(x - RP.radius if target == "wall" else world.object_body.position.y - 0.3 - (y + RP.radius))
+    # The robot reached the target within the first second and still presses on it at the end
+    # (a robot that never got there, gap > 0, fails here) ...
+    assert max(gaps[10:]) <= 0.0 and gaps[-1] < 0.0
+    # ... without sinking in more than 1 cm.
+    assert min(gaps) > -0.01

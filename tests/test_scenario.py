@@ -4,6 +4,7 @@ generator (envs/transport/generator.py)."""
 from __future__ import annotations
 
 import copy
+import dataclasses
 import math
 import pickle
 from collections import Counter
@@ -479,6 +480,26 @@ def test_grid_reachability_detects_a_walled_in_robot():
     assert robots_reached == [True, False, False]
 
 
+@pytest.mark.parametrize("margin, radius", [(0.0, 0.15), (0.05, 0.15), (0.15, 0.1), (0.1, 0.25)])
+def test_random_margin_has_no_fixed_bound_and_clearances_follow_the_given_radius(margin, radius):
+    # The margin is slack on top of the robot radius given to random_scenario (no robot-size
+    # floor of its own): each draw keeps robot discs `radius + margin` clear of the object and
+    # obstacles and `2 radius + margin` apart, and passes load validation for that radius.
+    params = RandomScenarioParams(margin=margin)
+    for seed in range(8):
+        s = random_scenario(np.random.default_rng(seed), robot_radius=radius, params=params)
+        assert load_scenario(s, robot_radius=radius) == s
+        body = Polygon(s.object_vertices)
+        shapes = [o.shape() for o in s.obstacles]
+        for i, (x, y, _) in enumerate(s.robots):
+            assert radius + margin <= x <= s.arena[0] - radius - margin
+            assert radius + margin <= y <= s.arena[1] - radius - margin
+            assert body.distance(Point(x, y)) >= radius + margin
+            assert all(shape.distance(Point(x, y)) >= radius + margin for shape in shapes)
+            for j in range(i):
+                assert math.dist((x, y), s.robots[j][:2]) >= 2 * radius + margin
+
+
 def test_random_params_kinds_restrict_the_draw():
     params = RandomScenarioParams(kinds=("L",), max_obstacles=0)
     for seed in range(5):
@@ -525,6 +546,50 @@ def test_generator_reachability_guard_rejects_a_walled_in_robot():
     opened = [Polygon([(0.0, 4.0), (2.0 - gap - 0.2, 4.0), (2.0 - gap - 0.2, 4.2), (0.0, 4.2)]),
               walls[1]]
     module._check_reachable(params, R, body, opened, robots)
+
+
+# A typed Scenario (how the generator hands over its draw) gets the dict's checks, field by field.
+TYPED_BAD = [
+    ({"name": ""}, r"name must be a non-empty string"),
+    ({"arena": (6.0, -1.0)}, r"arena\[1\] must be > 0"),
+    ({"object_vertices": ((2.5, 1.0), (3.5, 1.0), (3.5, 1.0))}, r"object.vertices vertex 2 repeats"),
+    ({"object_mass": math.nan}, r"object.mass must be finite"),
+    ({"object_friction": -0.1}, r"object.friction must be >= 0"),
+    ({"kind": "L"}, r"kind 'L' contradicts object.vertices, which is convex"),
+    ({"obstacles": (CircleObstacle((5.0, 5.0), -0.3),)}, r"obstacles\[0\].radius must be > 0"),
+    ({"obstacles": (CircleObstacle((5.0, "x"), 0.3),)}, r"obstacles\[0\].center\[1\] must be a number"),
+    ({"obstacles": ({"center": [5.0, 5.0], "radius": 0.3},)},
+     r"obstacles\[0\] must be a CircleObstacle or a PolygonObstacle, got dict"),
+    ({"obstacles": (CircleObstacle((3.0, 1.25), 0.3),)}, r"obstacles\[0\] intersects the object"),
+    ({"obstacles": (PolygonObstacle(((4.5, 2.5), (5.5, 3.0), (5.5, 2.5), (4.5, 3.0))),)},
+     r"obstacles\[0\].vertices is not a simple polygon"),
+    ({"robots": ((0.5, 0.5, 0.0), (0.6, 0.5, 0.0), (1.5, 0.5, 0.0))}, r"robots\[0\] and robots\[1\] overlap"),
+    ({"robots": ((0.5, 0.5, 0.0),)}, r"exactly 3 poses"),
+    ({"goal": (3.0, 5.9)}, r"goal: the object with its centroid at \(3, 5.9\).*extends outside"),
+    ({"goal_tolerance": 0.0}, r"goal_tolerance must be > 0"),
+    ({"corridor": ((3.1, 1.25), (3.0, 4.0))}, r"corridor\[0\].*must be the object's centroid"),
+]
+
+
+@pytest.mark.parametrize("changes, pattern", TYPED_BAD, ids=[f"{next(iter(c))}-{i}" for i, (c, _) in enumerate(TYPED_BAD)])
+def test_a_typed_scenario_gets_every_check_of_the_schema(changes, pattern):
+    good = load(BASE)
+    with pytest.raises(ValueError, match=pattern):
+        load_scenario(dataclasses.replace(good, **changes), robot_radius=R)
+
+
+def test_a_typed_scenario_is_normalised_like_a_dict():
+    # Integers, lists and a clockwise polygon come back as floats, tuples and counter-clockwise,
+    # exactly as the same data loaded through the schema.
+    raw = Scenario(name="typed", arena=[6, 6], object_vertices=[[2.5, 1.5], [3.5, 1.5], [3.5, 1], [2.5, 1]],
+                   object_mass=3, object_friction=0.4, robots=[[0.5, 0.5, 0], [1, 0.5, 0], [1.5, 0.5, 0]],
+                   obstacles=(CircleObstacle([5, 5], 0.3),), goal=[3, 4], goal_tolerance=0.1, kind="convex",
+                   corridor=[[3, 1.25], [3, 4]])
+    typed = load_scenario(raw, robot_radius=R)
+    data = {**BASE, "name": "typed", "obstacles": BASE["obstacles"][:1], "corridor": [[3.0, 1.25], [3.0, 4.0]]}
+    assert typed == load(data)
+    assert repr(typed) == repr(load(data))  # same types, not only equal values
+    assert typed.object_vertices[0] == (2.5, 1.0) and geometry.signed_area(typed.object_vertices) == 0.5
 
 
 def test_a_scenario_is_revalidated_for_the_given_radius():
