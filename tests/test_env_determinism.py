@@ -58,20 +58,20 @@ def test_random_scenario_depends_on_seed_only():
 def test_generator_params_shape_every_reset_and_survive_pickling():
     params = RandomScenarioParams(kinds=("L",), max_obstacles=0, arena=(5.0, 4.0))
     env = transport_v0.parallel_env(scenario="random", generator=params)
-    assert env.generator is params
+    assert env.generator_params is params
     for seed in range(3):
         env.reset(seed=seed)
         assert env.scenario.kind == "L" and env.scenario.obstacles == () and env.scenario.arena == (5.0, 4.0)
         assert env.scenario == random_scenario(np.random.default_rng(seed), robot_radius=env.robot.radius,
                                                params=params)
     clone = pickle.loads(pickle.dumps(env))
-    assert clone.generator == params
+    assert clone.generator_params == params
     a = rollout(env, seed=4, steps=30)
     b = rollout(clone, seed=4, steps=30)
     assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
     # Without the argument the env draws from DEFAULT_RANDOM_PARAMS, as random_scenario does.
     default = transport_v0.parallel_env(scenario="random")
-    assert default.generator == DEFAULT_RANDOM_PARAMS
+    assert default.generator_params == DEFAULT_RANDOM_PARAMS
     default.reset(seed=0)
     assert default.scenario == random_scenario(np.random.default_rng(0), robot_radius=default.robot.radius)
 

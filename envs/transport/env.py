@@ -144,8 +144,9 @@ class TransportEnv(ParallelEnv, EzPickle):
     * ``generator``: the random generator's parameters, a ``RandomScenarioParams``
       (``envs.transport.generator``: arena, object kinds and sizes, obstacle count, clearance
       margin, corridor shape, ...), used on every reset of ``scenario="random"``. ``None``
-      (default) means ``DEFAULT_RANDOM_PARAMS``. Given with any other scenario it raises
-      ``ValueError`` (a fixed scenario draws nothing). Example:
+      (default) means ``DEFAULT_RANDOM_PARAMS``; the env keeps it as ``generator_params``.
+      Given with any other scenario it raises ``ValueError`` (a fixed scenario draws nothing).
+      Example:
       ``transport_v0.parallel_env(scenario="random", generator=RandomScenarioParams(max_obstacles=0))``.
     * ``action_mode``: ``"torque"`` (default) or ``"velocity"``.
     * ``render_mode``: ``None``, ``"human"`` or ``"rgb_array"`` (pygame-ce, imported lazily).
@@ -209,7 +210,7 @@ class TransportEnv(ParallelEnv, EzPickle):
             label = repr(scenario) if isinstance(scenario, (str, os.PathLike)) else f"a {type(scenario).__name__}"
             raise ValueError(f"generator params apply only to scenario='random'; scenario {label} is fixed "
                              "and draws nothing: drop generator= or pass scenario='random'")
-        self.generator = generator if generator is not None else DEFAULT_RANDOM_PARAMS
+        self.generator_params = generator if generator is not None else DEFAULT_RANDOM_PARAMS
         """The random generator's params (``DEFAULT_RANDOM_PARAMS`` unless given); used only for
         ``scenario="random"``."""
         # A fixed scenario is loaded (and validated) once, here.
@@ -253,7 +254,7 @@ class TransportEnv(ParallelEnv, EzPickle):
     def reset(self, seed: int | None = None, options: dict | None = None):
         if seed is not None:
             self._np_random, _ = seeding.np_random(seed)
-        scenario = random_scenario(self.np_random, robot_radius=self.robot.radius, params=self.generator) \
+        scenario = random_scenario(self.np_random, robot_radius=self.robot.radius, params=self.generator_params) \
             if self.random_scenarios else self._fixed_scenario
         self.scenario = scenario
         self.world = World(scenario, self.robot, self.physics)
