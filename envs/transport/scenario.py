@@ -44,6 +44,9 @@ at any level, is an error. Validation (all ``ValueError``, naming the field and 
   "convex" or "concave" from the geometry. ``corridor``, when given, is a polyline of at least
   two points inside the arena, from the object's centroid to the goal.
 
+A ``Scenario`` given to ``load_scenario`` gets the same checks field by field (its obstacles
+must be ``CircleObstacle`` or ``PolygonObstacle``); an empty ``corridor`` means none.
+
 Touching is allowed (a robot disc may touch a wall, an obstacle may touch the object); overlap
 is not. Object and polygon-obstacle vertices are normalised to counter-clockwise order.
 
@@ -210,7 +213,7 @@ def load_scenario(spec, *, robot_radius: float) -> Scenario:
             ``obstacles[1].radius``, ``goal``) and the problem; also for a missing or
             unparsable file and for ``"random"``.
     """
-    require_robot_radius(robot_radius)
+    robot_radius = require_robot_radius(robot_radius)
     if isinstance(spec, Scenario):
         fields = {f.name: getattr(spec, f.name) for f in dataclasses.fields(spec)}
         return _validated(robot_radius, **dict(fields, corridor=spec.corridor or None))
