@@ -19,7 +19,7 @@ Phases (``ExpertPolicy.phase``), after Dai, Qian, Lee (2018) Section 3:
 Each phase's per-robot reference rows (x, y, theta, v, omega, vdot) go through the kinematic
 sliding-mode controller (Eqs. 26-36) to (v, omega); in torque mode the adaptive integral
 sliding-mode controller (Eqs. 37-44) turns them into wheel torques. Planning runs only at phase
-changes; a control step costs well under 1 ms (``experiments/bench_expert.py``).
+changes; a control step costs well under 1 ms (``benchmarks/bench_expert.py``).
 
 Re-planning (back to ``"calculate"``, ``ExpertPolicy.replans`` counts them) when transport goes
 wrong: both followers have lost contact with the object for ``contact_timeout``; a robot is farther

@@ -1,6 +1,6 @@
 """Benchmark: env steps per second against a raw pymunk loop over the same scene.
 
-    python -m experiments.bench_env [--scenario paper_concave] [--steps 20000] [--repeats 3]
+    python -m benchmarks.bench_env [--scenario paper_concave] [--steps 20000] [--repeats 3]
 
 Prints env steps/s with random actions (drawn beforehand from a seeded generator, so the
 sampling is not timed) and, in the same run, the rate of a raw pymunk loop over the same scene

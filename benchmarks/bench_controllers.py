@@ -1,6 +1,6 @@
 """Per-step compute time of the paper's controllers for three robots (not a pytest file).
 
-    python -m experiments.bench_controllers [--steps 20000]
+    python -m benchmarks.bench_controllers [--steps 20000]
 
 Prints the mean wall time per call of ``kinematic_smc`` and ``AdaptiveISMC.step`` for N = 3
 robots with the tuned preset (the fuzzy maps and boundary layers on), best of 5 repeats.

@@ -6,9 +6,9 @@ max; grid building included, as plan_path does it), line-of-sight checks and nod
 and the path-length ratio to the exact shortest path, with and without the exact-geometry
 refinement. A second block uses maps without the narrow-gap filter (``min_gap = 0``).
 
-    .venv/bin/python experiments/bench_planning.py --maps 100 --seed 0
-    .venv/bin/python experiments/bench_planning.py --maps 0 --plot docs/planning_example.png
-    .venv/bin/python experiments/bench_planning.py --maps 0 --scenarios 100 --seed 0
+    .venv/bin/python -m benchmarks.bench_planning --maps 100 --seed 0
+    .venv/bin/python -m benchmarks.bench_planning --maps 0 --plot docs/planning_example.png
+    .venv/bin/python -m benchmarks.bench_planning --maps 0 --scenarios 100 --seed 0
 """
 
 from __future__ import annotations

@@ -3,7 +3,7 @@
 The env calls ``random_scenario`` on every reset of ``scenario="random"``, so it must stay well
 under ~50 ms. Run from the repository root::
 
-    .venv/bin/python -m experiments.bench_random_scenario [--seeds 200]
+    .venv/bin/python -m benchmarks.bench_random_scenario [--seeds 200]
 
 Prints the median, 95th percentile and maximum over the seeds, and how the draws split by
 object kind and obstacle count.

@@ -1,6 +1,6 @@
 """Compute cost of the scripted expert per control step, planning apart (not a pytest file).
 
-    python -m experiments.bench_expert [--seeds 10] [--action-mode torque]
+    python -m benchmarks.bench_expert [--seeds 10] [--action-mode torque]
 
 Runs ``ExpertPolicy`` for whole episodes on ``paper_convex``, ``paper_concave`` and ``random``
 with reset seeds 0..N-1 (seed 0 for the paper scenarios) and times every ``predict`` call with

@@ -1,6 +1,6 @@
 """SB3 training throughput per wrapper and task: env steps per second of ``model.learn``.
 
-    python -m experiments.bench_train [--steps 20000] [--scenario paper_convex] [--out FILE]
+    python -m benchmarks.bench_train [--steps 20000] [--scenario paper_convex] [--out FILE]
 
 Each case trains from scratch with the built-in hyperparameters (``baselines/hyperparams``)
 minus evaluations and checkpoints, on one thread (``torch.set_num_threads(1)``), and prints
