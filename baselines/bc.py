@@ -29,7 +29,7 @@ import pathlib
 
 import numpy as np
 
-from .files import atomic_save
+from envs.files import atomic_save
 
 DEMO_KEYS = ("observations", "actions", "rewards", "episode_starts", "scenario_seeds", "episode_success", "episode_seeds")
 

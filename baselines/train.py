@@ -59,7 +59,7 @@ import yaml
 
 from envs.transport.scenario import BUILTIN_NAMES
 
-from .files import atomic_save, atomic_write, write_json
+from envs.files import atomic_save, atomic_write, write_json
 from .tasks import TASKS
 
 ALGOS = ("ppo", "sac", "td3", "bc", "bc_ppo")

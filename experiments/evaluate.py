@@ -51,6 +51,7 @@ import time
 import numpy as np
 
 from envs import transport_v0
+from envs.files import progress_bar
 from envs.transport.scenario import BUILTIN_NAMES as BUILTIN_SCENARIOS
 
 LEARNED_POLICIES = ("ppo", "sac", "td3", "bc", "bc_ppo")
@@ -218,31 +219,6 @@ def evaluate(policy_name: str, scenario: str, episodes: int, seed: int, action_m
     results.update(summarise(per_episode))
     results["per_episode"] = per_episode
     return results
-
-
-class _NoBar:
-    """What ``progress_bar`` returns when there is no bar: ``write`` prints the line."""
-
-    def update(self, n):
-        pass
-
-    def write(self, line: str) -> None:
-        print(line, flush=True)
-
-    def close(self):
-        pass
-
-
-def progress_bar(total: int, enabled: bool, desc: str, unit: str):
-    """A tqdm bar on stderr (``update``, ``write`` a line above it, ``close``), or, when not
-    ``enabled`` or without tqdm, an object with the same methods that only prints ``write``'s lines."""
-    if not enabled:
-        return _NoBar()
-    try:
-        from tqdm import tqdm
-    except ImportError:
-        return _NoBar()
-    return tqdm(total=total, desc=desc, unit=unit, file=sys.stderr)
 
 
 def format_table(results: dict) -> str:

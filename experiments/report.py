@@ -19,7 +19,7 @@ plots with a line on how to read each:
   learned ``track`` policy.
 
 A plot whose inputs are missing or unreadable is left out with a note in the report; nothing
-here raises for a missing file. Every file is written atomically (``baselines.files.atomic_write``)
+here raises for a missing file. Every file is written atomically (``envs.files.atomic_write``)
 and PNGs of an earlier report that are not drawn again are removed, so the report links exactly
 the files under ``plots/``.
 """
@@ -37,7 +37,7 @@ import time
 
 import numpy as np
 
-from baselines.files import atomic_write
+from envs.files import atomic_write
 
 from .plots import ROBOT_COLOURS, draw_outline, draw_world, figure_module, frame_arena, object_outline, role_name
 

@@ -64,7 +64,7 @@ import time
 import numpy as np
 import yaml
 
-from baselines.files import atomic_write
+from envs.files import atomic_write
 from envs.transport.scenario import BUILTIN_NAMES
 
 TOP_KEYS = {"name", "description", "action_mode", "scenarios", "tasks", "policies", "training_seeds", "evaluation"}
@@ -360,7 +360,7 @@ def _worker_init() -> None:
 
 
 def _run_units(units: list[Unit], exp: Experiment, run_dir: pathlib.Path, jobs: int, progress: bool) -> None:
-    from .evaluate import progress_bar
+    from envs.files import progress_bar
 
     bar = progress_bar(len(units), progress, "units", "unit")
     n = len(units)

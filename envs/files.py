@@ -1,13 +1,17 @@
-"""Files written atomically: to a temporary name beside the target, then renamed over it, so a
+"""File and console helpers shared by every layer (this is the lowest that needs them).
+
+Files written atomically: to a temporary name beside the target, then renamed over it, so a
 killed write never leaves a partial file under the target's name (a resume trusts only
-complete files). Used by training (checkpoints, models, records), the demonstration datasets
-and the experiment runner."""
+complete files). Used by training (checkpoints, models, records), the demonstration datasets,
+the evaluation and the experiment runner. ``progress_bar``: a tqdm bar on stderr, or a stand-in
+with the same methods where tqdm (an optional dependency, imported lazily) is missing."""
 
 from __future__ import annotations
 
 import json
 import os
 import pathlib
+import sys
 from collections.abc import Callable
 
 
@@ -37,3 +41,28 @@ def atomic_write(path: os.PathLike, data: str | bytes) -> None:
 def write_json(path: os.PathLike, data) -> None:
     """``data`` as indented JSON (NaN is an error: JSON has none), atomically."""
     atomic_write(path, json.dumps(data, indent=2, allow_nan=False))
+
+
+class _NoBar:
+    """What ``progress_bar`` returns when there is no bar: ``write`` prints the line."""
+
+    def update(self, n):
+        pass
+
+    def write(self, line: str) -> None:
+        print(line, flush=True)
+
+    def close(self):
+        pass
+
+
+def progress_bar(total: int, enabled: bool, desc: str, unit: str):
+    """A tqdm bar on stderr (``update``, ``write`` a line above it, ``close``), or, when not
+    ``enabled`` or without tqdm, an object with the same methods that only prints ``write``'s lines."""
+    if not enabled:
+        return _NoBar()
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        return _NoBar()
+    return tqdm(total=total, desc=desc, unit=unit, file=sys.stderr)
