@@ -29,6 +29,7 @@ import pathlib
 
 import numpy as np
 
+from controllers.rollout import RolloutObserver, rollout
 from envs.files import atomic_save
 
 DEMO_KEYS = ("observations", "actions", "rewards", "episode_starts", "scenario_seeds", "episode_success", "episode_seeds")
@@ -54,46 +55,69 @@ def collect_demonstrations(make_env, steps: int, seed: int, noise: float = 0.0, 
     from controllers.expert import ExpertPolicy
 
     env = make_env()
-    agents = list(env.possible_agents)
     generator = getattr(env, "generator", None)  # the track task's reference generator
-    expert = None if generator is not None else ExpertPolicy(env)
-    rng = np.random.default_rng(seed)
-    obs_rows, act_rows, rew_rows, starts, seeds, ep_success, ep_seeds = [], [], [], [], [], [], []
+    demonstrator = ExpertPolicy(env) if generator is None else _SMCDemonstrator(env, generator)
+    recorder = _DemonstrationRecorder(noise, np.random.default_rng(seed), max_episode_steps)
     k = 0
-    while len(obs_rows) < steps:
-        ep_seed = seed + k
-        obs, _ = env.reset(seed=ep_seed)
-        if expert is not None:
-            expert.reset()
-        first, success, n = True, False, 0
-        while env.agents:
-            snap = env.unwrapped.snapshot()
-            action = expert.act(snap) if expert is not None else generator.smc_action(snap)
-            executed = np.clip(action + noise * rng.standard_normal(action.shape), -1.0, 1.0) if noise > 0 else action
-            obs_rows.append(np.stack([obs[a] for a in agents]))
-            act_rows.append(np.asarray(action, dtype=np.float32))
-            starts.append(first)
-            seeds.append(ep_seed)
-            first = False
-            obs, rewards, _, _, infos = env.step({a: executed[i] for i, a in enumerate(agents)})
-            rew_rows.append([rewards[a] for a in agents])
-            success = bool(infos[agents[0]]["is_success"])
-            n += 1
-            if max_episode_steps is not None and n >= max_episode_steps:
-                break
-        ep_success.append(success)
-        ep_seeds.append(ep_seed)
+    while len(recorder.observations) < steps:
+        recorder.seed = seed + k
+        run = rollout(env, demonstrator, seed + k, [recorder])
+        recorder.episode_success.append(run.success)
+        recorder.episode_seeds.append(seed + k)
         k += 1
     env.close()
+    r = recorder
     return {
-        "observations": np.asarray(obs_rows, dtype=np.float32),
-        "actions": np.asarray(act_rows, dtype=np.float32),
-        "rewards": np.asarray(rew_rows, dtype=np.float32),
-        "episode_starts": np.asarray(starts, dtype=bool),
-        "scenario_seeds": np.asarray(seeds, dtype=np.int64),
-        "episode_success": np.asarray(ep_success, dtype=bool),
-        "episode_seeds": np.asarray(ep_seeds, dtype=np.int64),
+        "observations": np.asarray(r.observations, dtype=np.float32),
+        "actions": np.asarray(r.actions, dtype=np.float32),
+        "rewards": np.asarray(r.rewards, dtype=np.float32),
+        "episode_starts": np.asarray(r.episode_starts, dtype=bool),
+        "scenario_seeds": np.asarray(r.scenario_seeds, dtype=np.int64),
+        "episode_success": np.asarray(r.episode_success, dtype=bool),
+        "episode_seeds": np.asarray(r.episode_seeds, dtype=np.int64),
     }
+
+
+class _SMCDemonstrator:
+    """The ``track`` task's demonstrator behind the policy interface: the paper's controllers on
+    the reference rows the tracking env's generator computed for this step (``smc_action``)."""
+
+    def __init__(self, env, generator):
+        self._source = env.unwrapped
+        self.generator = generator
+
+    def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
+        return self.generator.smc_action(self._source.snapshot()), state
+
+
+class _DemonstrationRecorder(RolloutObserver):
+    """The dataset rows of ``collect_demonstrations`` (``DEMO_KEYS``) as lists; executes the
+    demonstrator's action plus clipped Gaussian ``noise`` from ``rng`` (DART) and ends an episode
+    after ``max_episode_steps`` steps (None: the env's own end). Set ``seed`` before each episode."""
+
+    def __init__(self, noise: float, rng: np.random.Generator, max_episode_steps: int | None):
+        self.noise, self.rng, self.max_episode_steps = noise, rng, max_episode_steps
+        self.seed = 0
+        self.observations, self.actions, self.rewards, self.episode_starts, self.scenario_seeds = [], [], [], [], []
+        self.episode_success, self.episode_seeds = [], []
+        self._n = 0
+
+    def on_reset(self, env, observation):
+        self._n = 0
+
+    def on_action(self, env, observation, actions):
+        self.observations.append(observation)
+        self.actions.append(np.asarray(actions, dtype=np.float32))
+        self.episode_starts.append(self._n == 0)
+        self.scenario_seeds.append(self.seed)
+        if self.noise > 0:
+            return np.clip(actions + self.noise * self.rng.standard_normal(actions.shape), -1.0, 1.0)
+        return actions
+
+    def on_step(self, env, actions, rewards, infos):
+        self.rewards.append([rewards[a] for a in env.possible_agents])
+        self._n += 1
+        return self.max_episode_steps is not None and self._n >= self.max_episode_steps
 
 
 def save_demonstrations(data: dict, path: os.PathLike) -> None:

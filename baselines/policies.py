@@ -79,8 +79,7 @@ class LearnedPolicy:
         if self.generator is not None:
             if episode_start is not None and bool(np.any(episode_start)):
                 self.generator.reset()
-            snap = self._env.unwrapped.snapshot()
-            obs = np.concatenate([obs, self.generator.features(snap, self.generator.update(snap))], axis=1)
+            obs = self.generator.observe(self._env.unwrapped.snapshot(), obs)
         if self.config.wrapper == "central":
             action, _ = self.model.predict(obs.reshape(-1), deterministic=deterministic)
             action = np.asarray(action).reshape(3, 2)

@@ -115,6 +115,14 @@ class ReferenceGenerator:
         out = np.column_stack([c * dx + s * dy, -s * dx + c * dy, np.cos(dth), np.sin(dth), rows[:, 3], rows[:, 4]])
         return np.clip(out, -self.bounds, self.bounds).astype(np.float32)
 
+    def observe(self, snap, observation: np.ndarray) -> np.ndarray:
+        """The ``track`` task's observation, built here only (for training by
+        ``TrackingParallelEnv`` and for evaluation by ``LearnedPolicy``): advances the state
+        machine one step (``update``) and returns the (3, D + 6) float32 rows of ``observation``
+        (the base env's (3, D) observations in robot order) followed by their ``features``."""
+        rows = self.update(snap)
+        return np.concatenate([np.asarray(observation, dtype=np.float32), self.features(snap, rows)], axis=1)
+
     @staticmethod
     def errors(snap, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Per robot: position error [m] and |heading error| [rad] to ``rows``."""
@@ -177,10 +185,9 @@ class TrackingParallelEnv(ParallelEnv):
         """Advance the planner one step; the observations with their reference features, and the
         robots' position and heading errors (also written into ``infos``)."""
         snap = self.env.unwrapped.snapshot()
-        rows = self.generator.update(snap)
-        feats = self.generator.features(snap, rows)
-        position, heading = self.generator.errors(snap, rows)
-        out = {a: np.concatenate([obs[a], feats[i]]) for i, a in enumerate(self.possible_agents) if a in obs}
+        observed = self.generator.observe(snap, np.stack([obs[a] for a in self.possible_agents]))
+        position, heading = self.generator.errors(snap, self.generator.rows)
+        out = {a: observed[i] for i, a in enumerate(self.possible_agents)}
         for i, a in enumerate(self.possible_agents):
             if a in infos:
                 infos[a].update(tracking_error_m=float(position[i]), heading_error_rad=float(heading[i]),

@@ -24,6 +24,7 @@ import time
 import numpy as np
 
 from controllers.expert import ExpertPolicy
+from controllers.rollout import RolloutObserver, rollout
 from envs import transport_v0
 
 
@@ -44,30 +45,37 @@ class PlanTimer:
         policy._make_plan = timed
 
 
-def time_episode(scenario: str, seed: int, action_mode: str) -> dict:
-    """One episode: per-step predict times [s], which steps planned, planning-call times [s],
-    snapshot() times [s], success and step count."""
-    env = transport_v0.parallel_env(scenario=scenario, action_mode=action_mode)
-    env.reset(seed=seed)
-    policy = ExpertPolicy(env)
-    timer = PlanTimer(policy)
-    step_s, planned, snapshot_s = [], [], []
-    success = False
-    while env.agents:
-        calls = len(timer.durations)
-        tic = time.perf_counter()
-        actions, _ = policy.predict(None)
-        step_s.append(time.perf_counter() - tic)
-        planned.append(len(timer.durations) > calls)
+class _StepTimer(RolloutObserver):
+    """Per step: whether the expert planned inside ``predict`` (``PlanTimer`` grew), and the time
+    of one extra ``snapshot()`` call between ``predict`` and the step [s]."""
+
+    def __init__(self, timer: PlanTimer):
+        self.timer = timer
+        self.planned: list[bool] = []
+        self.snapshot_s: list[float] = []
+        self._calls = 0
+
+    def on_action(self, env, observation, actions):
+        self.planned.append(len(self.timer.durations) > self._calls)
+        self._calls = len(self.timer.durations)
         tic = time.perf_counter()
         env.unwrapped.snapshot()
-        snapshot_s.append(time.perf_counter() - tic)
-        _, _, _, _, infos = env.step({a: actions[i] for i, a in enumerate(env.possible_agents)})
-        success = bool(infos[env.possible_agents[0]].get("is_success", False))
+        self.snapshot_s.append(time.perf_counter() - tic)
+        return actions
+
+
+def time_episode(scenario: str, seed: int, action_mode: str) -> dict:
+    """One episode (``controllers.rollout.rollout``): per-step predict times [s], which steps
+    planned, planning-call times [s], snapshot() times [s], success and step count."""
+    env = transport_v0.parallel_env(scenario=scenario, action_mode=action_mode)
+    policy = ExpertPolicy(env)
+    timer = PlanTimer(policy)
+    steps = _StepTimer(timer)
+    run = rollout(env, policy, seed, [steps])
     env.close()
-    return {"scenario": scenario, "seed": seed, "steps": len(step_s), "success": success,
-            "step_s": np.array(step_s), "planned": np.array(planned), "plan_s": np.array(timer.durations),
-            "snapshot_s": np.array(snapshot_s)}
+    return {"scenario": scenario, "seed": seed, "steps": run.steps, "success": run.success,
+            "step_s": np.array(run.predict_s), "planned": np.array(steps.planned), "plan_s": np.array(timer.durations),
+            "snapshot_s": np.array(steps.snapshot_s)}
 
 
 def ms_stats(seconds: np.ndarray) -> str:

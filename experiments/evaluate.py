@@ -43,13 +43,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import pathlib
 import sys
-import time
 
 import numpy as np
 
+from controllers.rollout import FrameRecorder, PoseRecorder, rollout
 from envs import transport_v0
 from envs.files import progress_bar
 from envs.transport.scenario import BUILTIN_NAMES as BUILTIN_SCENARIOS
@@ -91,48 +90,28 @@ def make_policy(name: str, env, seed: int, model: pathlib.Path | None):
 
 def run_episode(env, policy, seed: int, frames: list | None = None, frame_every: int = 10,
                 trajectory: dict | None = None) -> dict:
-    """One episode reset with ``seed``; returns its metrics (see the module docstring). A policy
-    with its own generator (``rng``) is reseeded with ``seed`` too, so each episode is
-    reproducible on its own. With ``frames``, every ``frame_every``-th rendered frame is
-    appended at half size. With ``trajectory`` (a dict), it is filled with numpy arrays:
+    """One episode reset with ``seed`` (``controllers.rollout.rollout``: a policy with its own
+    generator is reseeded with ``seed`` too, so each episode is reproducible on its own); returns
+    its metrics (see the module docstring). With ``frames``, every ``frame_every``-th rendered
+    frame is appended at half size. With ``trajectory`` (a dict), it is filled with numpy arrays:
     ``time`` (T,) [s], ``robot_poses`` (T, 3, 3) and ``object_pose`` (T, 3) [m, m, rad] from the
     reset on, ``goal`` (2,), ``goal_tolerance``, ``arena`` (2,), ``object_vertices`` (N, 2) at
     the reset, and ``tracking_errors`` (K, 3) [m] (the policy's ``reference_errors``: per step
     with a planner reference, approach and transport, the robots' position errors to it, 0.1 s
     apart while the reference runs; (0, 3) for policies with none)."""
-    obs, _ = env.reset(seed=seed)
-    if hasattr(policy, "rng"):
-        policy.rng = np.random.default_rng(seed)
-    agents = env.possible_agents
-    episode_start = True
-    state = None
-    control_s, steps, info = 0.0, 0, {}
-    start = env.unwrapped.snapshot()
+    observers = []
     if frames is not None:
-        frames.append(env.render()[::2, ::2])
-    poses = [start.robot_poses.copy()] if trajectory is not None else None
-    objects = [start.object_pose.copy()] if trajectory is not None else None
-    while env.agents:
-        batch = np.stack([obs[a] for a in agents])
-        tic = time.perf_counter()
-        actions, state = policy.predict(batch, state=state, episode_start=episode_start, deterministic=True)
-        control_s += time.perf_counter() - tic
-        episode_start = False
-        obs, _, _, _, infos = env.step({a: actions[i] for i, a in enumerate(agents)})
-        info = infos[agents[0]]
-        steps += 1
-        if frames is not None and steps % frame_every == 0:
-            frames.append(env.render()[::2, ::2])
-        if trajectory is not None:
-            snap = env.unwrapped.snapshot()
-            poses.append(snap.robot_poses.copy())
-            objects.append(snap.object_pose.copy())
-    end = env.unwrapped.snapshot()
+        observers.append(FrameRecorder(frames, frame_every))
+    if trajectory is not None:
+        poses = PoseRecorder()
+        observers.append(poses)
+    run = rollout(env, policy, seed, observers)
+    start, end, steps = run.start, run.end, run.steps
     errors = getattr(policy, "transport_errors", None)
     ref_errors = getattr(policy, "reference_errors", None)
     if trajectory is not None:
-        trajectory.update(time=np.arange(len(poses)) * end.control_dt, robot_poses=np.array(poses),
-                          object_pose=np.array(objects), goal=np.array(end.goal), goal_tolerance=end.goal_tolerance,
+        trajectory.update(time=np.arange(len(poses.robot_poses)) * end.control_dt, robot_poses=np.array(poses.robot_poses),
+                          object_pose=np.array(poses.object_pose), goal=np.array(end.goal), goal_tolerance=end.goal_tolerance,
                           arena=np.array(end.arena, dtype=float), object_vertices=np.array(start.object_vertices),
                           tracking_errors=np.array(ref_errors, dtype=float).reshape(-1, 3) if ref_errors else np.zeros((0, 3)))
     tracked = errors is not None and len(errors) > 0
@@ -145,7 +124,7 @@ def run_episode(env, policy, seed: int, frames: list | None = None, frame_every:
         "kind": sc.kind,
         "obstacles": len(sc.obstacles),
         "bends": max(len(sc.corridor) - 2, 0),
-        "success": bool(info.get("is_success", False)),
+        "success": run.success,
         "episode_time_s": end.time,
         "steps": steps,
         "final_goal_distance_m": float(np.hypot(*(end.goal - end.object_pose[:2]))),
@@ -153,7 +132,7 @@ def run_episode(env, policy, seed: int, frames: list | None = None, frame_every:
         "max_tracking_error_m": float(errors.max()) if tracked else None,
         "reference_rmse_m": float(np.sqrt(np.mean(ref_errors**2))) if ref_errors is not None else None,
         "collisions": end.collisions - start.collisions,
-        "mean_control_ms": 1e3 * control_s / max(steps, 1),
+        "mean_control_ms": 1e3 * sum(run.predict_s) / max(steps, 1),
         "replans": getattr(policy, "replans", None),
         "phase": getattr(policy, "phase", None),
     }

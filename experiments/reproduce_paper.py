@@ -41,6 +41,7 @@ from controllers.dynamic import AdaptiveISMC
 from controllers.kinematic import kinematic_smc, tracking_error
 from envs.transport.angles import wrap_angle
 from controllers.presets import PRESETS, ControllerPreset
+from controllers.rollout import RolloutObserver, rollout
 from envs.transport.params import PAPER_ROBOT, RobotParams
 from envs.unicycle import Disturbance, UnicyclePlant
 from experiments import plots
@@ -325,6 +326,24 @@ class ExpertEpisode:
         return [k for k in range(len(mask)) if mask[k] and (k == 0 or not mask[k - 1])]
 
 
+class _TransportStop(RolloutObserver):
+    """Ends an expert episode ``transport_steps`` control steps after its first transport step
+    (None: never)."""
+
+    def __init__(self, policy, transport_steps: int | None):
+        self.policy = policy
+        self.transport_steps = transport_steps
+        self.first_transport: int | None = None
+        """Index in ``policy.log`` of the first transport step."""
+
+    def on_step(self, env, actions, rewards, infos) -> bool:
+        log = self.policy.log
+        if self.first_transport is None and log[-1]["phase"] == "transport":
+            self.first_transport = len(log) - 1
+        return (self.transport_steps is not None and self.first_transport is not None
+                and len(log) - self.first_transport >= self.transport_steps)
+
+
 def run_expert_episode(scenario: str, action_mode: str = "torque", seed: int = ENV_SEED,
                        transport_steps: int | None = None) -> ExpertEpisode:
     """Run ``ExpertPolicy`` on the env's ``scenario`` from ``reset(seed)`` until the episode ends
@@ -336,20 +355,8 @@ def run_expert_episode(scenario: str, action_mode: str = "torque", seed: int = E
     if transport_steps is not None and transport_steps < 1:
         raise ValueError(f"transport_steps must be >= 1 or None, got {transport_steps!r}")
     env = transport_v0.parallel_env(scenario=scenario, action_mode=action_mode)
-    env.reset(seed=seed)
-    start = env.unwrapped.snapshot()
     policy = ExpertPolicy(env)
-    success, first_transport = False, None
-    while env.agents:
-        actions, _ = policy.predict(None)
-        _, _, _, _, infos = env.step({a: actions[i] for i, a in enumerate(env.possible_agents)})
-        success = bool(infos[env.possible_agents[0]].get("is_success", False))
-        if first_transport is None and policy.log[-1]["phase"] == "transport":
-            first_transport = len(policy.log) - 1  # index of the first transport step
-        if transport_steps is not None and first_transport is not None \
-                and len(policy.log) - first_transport >= transport_steps:
-            break
-    end = env.unwrapped.snapshot()
+    run = rollout(env, policy, seed, [_TransportStop(policy, transport_steps)])
     env.close()
     log = policy.log
     nan_rows = np.full((3, 6), np.nan)
@@ -363,7 +370,7 @@ def run_expert_episode(scenario: str, action_mode: str = "torque", seed: int = E
         references=np.array([nan_rows if e["reference"] is None else e["reference"] for e in log]),
         object_poses=np.array([e["object_pose"] for e in log]),
         proper_points=np.array(policy.plans[0].proper_points) if policy.plans else None,
-        replans=int(policy.replans), success=success, episode_time=float(end.time), start=start, end=end,
+        replans=int(policy.replans), success=run.success, episode_time=float(run.end.time), start=run.start, end=run.end,
     )
 
 
