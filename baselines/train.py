@@ -57,9 +57,10 @@ import time
 import numpy as np
 import yaml
 
+from envs.files import atomic_save, atomic_write, write_json
+from envs.transport.env import ACTION_MODES
 from envs.transport.scenario import BUILTIN_NAMES
 
-from envs.files import atomic_save, atomic_write, write_json
 from .tasks import TASKS
 
 ALGOS = ("ppo", "sac", "td3", "bc", "bc_ppo")
@@ -164,8 +165,8 @@ class TrainConfig:
         check_choices(self.algo, self.task, self.wrapper)
         if self.algo in OFF_POLICY and self.wrapper != "central":
             raise ConfigError(f"--algo {self.algo} runs on the centralized wrapper only (--wrapper central)")
-        if self.action_mode not in ("torque", "velocity"):
-            raise ConfigError(f"--action-mode must be torque or velocity, got {self.action_mode!r}")
+        if self.action_mode not in ACTION_MODES:
+            raise ConfigError(f"--action-mode must be {' or '.join(ACTION_MODES)}, got {self.action_mode!r}")
         if isinstance(self.timesteps, bool) or not (isinstance(self.timesteps, int) and self.timesteps >= 1):
             raise ConfigError(f"--timesteps must be an integer >= 1, got {self.timesteps!r}")
         if isinstance(self.seed, bool) or not (isinstance(self.seed, int) and 0 <= self.seed < SEED_STRIDE):

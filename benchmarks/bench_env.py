@@ -19,6 +19,7 @@ import time
 import numpy as np
 
 from envs import transport_v0
+from envs.transport.env import ACTION_MODES
 from envs.transport.world import World
 
 
@@ -67,14 +68,14 @@ def main(argv=None) -> None:
         parser.error("--steps and --repeats must be >= 1")
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
-    best = {"torque": 0.0, "velocity": 0.0, "raw": 0.0}
+    best = dict.fromkeys((*ACTION_MODES, "raw"), 0.0)
     for _ in range(args.repeats):
         best["raw"] = max(best["raw"], time_raw(args.scenario, args.steps, args.seed))
-        for mode in ("torque", "velocity"):
+        for mode in ACTION_MODES:
             best[mode] = max(best[mode], time_env(args.scenario, mode, args.steps, args.seed))
     print(f"scenario {args.scenario}, {args.steps} steps x best of {args.repeats}, one core")
     print(f"raw pymunk loop        {best['raw']:9.0f} control periods/s (10 substeps each)")
-    for mode in ("torque", "velocity"):
+    for mode in ACTION_MODES:
         print(f"env, {mode:8s} mode   {best[mode]:9.0f} steps/s   ratio to raw {best[mode] / best['raw']:.2f}")
 
 

@@ -26,6 +26,7 @@ import numpy as np
 from controllers.expert import ExpertPolicy
 from controllers.rollout import RolloutObserver, rollout
 from envs import transport_v0
+from envs.transport.env import ACTION_MODES
 
 
 class PlanTimer:
@@ -88,7 +89,7 @@ def ms_stats(seconds: np.ndarray) -> str:
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=10, help="random scenarios (reset seeds 0..N-1)")
-    parser.add_argument("--action-mode", choices=("torque", "velocity"), default="torque")
+    parser.add_argument("--action-mode", choices=ACTION_MODES, default="torque")
     args = parser.parse_args(argv)
     if args.seeds < 0:
         parser.error(f"--seeds must be >= 0, got {args.seeds}")

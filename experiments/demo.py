@@ -18,7 +18,7 @@ import sys
 import numpy as np
 
 from envs import transport_v0
-from experiments.evaluate import UsageError, make_policy, run_episode
+from experiments.evaluate import FIXED_POLICIES, UsageError, make_policy, run_episode
 
 
 def run(scenario: str, policy_name: str, steps: int, seed: int, out: pathlib.Path) -> dict:
@@ -39,7 +39,7 @@ def run(scenario: str, policy_name: str, steps: int, seed: int, out: pathlib.Pat
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description="Roll out one scenario, write a GIF and a summary.")
     parser.add_argument("--scenario", default="paper_concave", help="built-in name, 'random', or a YAML path")
-    parser.add_argument("--policy", default="expert", choices=("expert", "random"))
+    parser.add_argument("--policy", default="expert", choices=FIXED_POLICIES)
     parser.add_argument("--steps", type=int, default=4000, help="at most this many control steps of 0.1 s")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--out", type=pathlib.Path, default=pathlib.Path("results/demo"))

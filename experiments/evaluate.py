@@ -49,13 +49,17 @@ import sys
 import numpy as np
 
 from controllers.rollout import FrameRecorder, PoseRecorder, rollout
+from baselines.train import ALGOS
 from envs import transport_v0
 from envs.files import progress_bar
+from envs.transport.env import ACTION_MODES
 from envs.transport.scenario import BUILTIN_NAMES as BUILTIN_SCENARIOS
 
-LEARNED_POLICIES = ("ppo", "sac", "td3", "bc", "bc_ppo")
-"""Policies that load a ``--model`` trained by ``baselines.train`` (``baselines.policies``)."""
-POLICIES = ("expert", "random", *LEARNED_POLICIES)
+FIXED_POLICIES = ("expert", "random")
+"""Policies that do not learn (no model, no task): the paper's expert and uniform random actions."""
+LEARNED_POLICIES = ALGOS
+"""Policies that load a ``--model`` trained by ``baselines.train`` (``baselines.policies``): its ``ALGOS``."""
+POLICIES = (*FIXED_POLICIES, *LEARNED_POLICIES)
 
 
 class UsageError(Exception):
@@ -224,7 +228,7 @@ def main(argv=None) -> int:
     parser.add_argument("--seed", type=int, default=0, help="episode i is reset with seed + i")
     parser.add_argument("--out", type=pathlib.Path, required=True, help="results JSON path")
     parser.add_argument("--render", type=pathlib.Path, default=None, help="write a GIF of the first episode")
-    parser.add_argument("--action-mode", default="torque", choices=("torque", "velocity"))
+    parser.add_argument("--action-mode", default="torque", choices=ACTION_MODES)
     parser.add_argument("--model", type=pathlib.Path, default=None, help="a learned policy's saved model")
     parser.add_argument("--quiet", action="store_true", help="no progress bar and no table")
     try:

@@ -39,9 +39,9 @@ import numpy as np
 
 from envs.files import atomic_write
 
+from .evaluate import FIXED_POLICIES
 from .plots import ROBOT_COLOURS, draw_outline, draw_world, figure_module, frame_arena, object_outline, role_name
 
-FIXED = ("expert", "random")
 POLICY_COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:pink", "tab:olive",
                   "tab:cyan", "tab:red")
 """Line colours of the learned policies, in config order (expert black, random grey)."""
@@ -266,7 +266,7 @@ def _load_npz(path: pathlib.Path) -> dict | None:
 
 
 def _learned(exp) -> list:
-    return [p for p in exp.policies if p.name not in FIXED]
+    return [p for p in exp.policies if not p.fixed]
 
 
 def _colour(exp, label: str) -> str:
@@ -411,7 +411,7 @@ def _success_bars(exp, run_dir, rows, results, section: Section) -> None:
 
 # ---------------------------------------------------------------------- 3. trajectories
 def _best_learned(rows: list[dict], scenario: str) -> dict | None:
-    learned = [r for r in rows if r["scenario"] == scenario and r["algo"] not in FIXED]
+    learned = [r for r in rows if r["scenario"] == scenario and r["algo"] not in FIXED_POLICIES]
     if not learned:
         return None
     return min(learned, key=lambda r: (-r["success_rate"], r["mean_episode_time_s"]))

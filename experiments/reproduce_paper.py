@@ -42,6 +42,7 @@ from controllers.kinematic import kinematic_smc, tracking_error
 from envs.transport.angles import wrap_angle
 from controllers.presets import PRESETS, ControllerPreset
 from controllers.rollout import RolloutObserver, rollout
+from envs.transport.env import ACTION_MODES
 from envs.transport.params import PAPER_ROBOT, RobotParams
 from envs.unicycle import Disturbance, UnicyclePlant
 from experiments import plots
@@ -451,8 +452,8 @@ def run_env_mode(out_dir: pathlib.Path, action_mode: str = "torque", short: bool
     """The expert on ``ENV_RUNS`` in the pymunk env: writes the PNGs and DIR/env_tracking.json
     ({"mode": "env", "settings": {...}, "results": {run: ENV_RUN_KEYS, with "robots":
     {robot_i: ENV_ROBOT_KEYS}}}) and returns that dict."""
-    if action_mode not in ("torque", "velocity"):
-        raise ValueError(f"action_mode must be 'torque' or 'velocity', got {action_mode!r}")
+    if action_mode not in ACTION_MODES:
+        raise ValueError(f"action_mode must be one of {ACTION_MODES}, got {action_mode!r}")
     out_dir.mkdir(parents=True, exist_ok=True)
     results = {}
     for scenario in ENV_RUNS:
@@ -498,7 +499,7 @@ def main(argv: Sequence[str] | None = None) -> None:
                         help=f"plant: runs of {SHORT_DURATION} s instead of {DURATION} s; env: stop "
                              f"{ENV_SHORT_TRANSPORT_STEPS} steps after transport starts")
     parser.add_argument("--env", action="store_true", help="run the scripted expert in the pymunk env instead of the plant")
-    parser.add_argument("--action-mode", choices=("torque", "velocity"), default=None,
+    parser.add_argument("--action-mode", choices=ACTION_MODES, default=None,
                         help="env action mode (with --env only; default torque)")
     args = parser.parse_args(argv)
     if args.env:

@@ -51,12 +51,10 @@ from __future__ import annotations
 
 import argparse
 import csv
-import dataclasses
 import io
 import json
 import os
 import pathlib
-import re
 import shlex
 import sys
 import time
@@ -65,228 +63,8 @@ import numpy as np
 import yaml
 
 from envs.files import atomic_write
-from envs.transport.scenario import BUILTIN_NAMES
 
-TOP_KEYS = {"name", "description", "action_mode", "scenarios", "tasks", "policies", "training_seeds", "evaluation"}
-POLICY_KEYS = {"name", "label", "wrapper", "timesteps", "hyperparams", "tasks"}
-FIXED_POLICIES = ("expert", "random")
-_NAME = re.compile(r"^[A-Za-z0-9_-]+$")
-
-
-class ConfigError(ValueError):
-    """A bad experiment config (the message names the key)."""
-
-
-@dataclasses.dataclass(frozen=True)
-class Scenario:
-    """One evaluation scenario: its env spec, file label, and evaluation seeds."""
-
-    spec: str
-    """Built-in name or absolute YAML path."""
-    label: str
-    seeds: tuple[int, ...]
-    """Consecutive evaluation reset seeds (the episodes of ``experiments.evaluate``)."""
-
-
-@dataclasses.dataclass(frozen=True)
-class PolicySpec:
-    name: str
-    label: str
-    wrapper: str = "central"
-    timesteps: int | None = None
-    hyperparams: str | None = None
-    tasks: tuple[str, ...] = ()
-
-
-@dataclasses.dataclass(frozen=True)
-class Unit:
-    """One piece of work: ``kind`` "train" or "eval"."""
-
-    kind: str
-    id: str
-    policy: PolicySpec
-    scenario: Scenario
-    task: str | None
-    seed: int | None
-    depends: str | None = None
-
-
-@dataclasses.dataclass(frozen=True)
-class Experiment:
-    name: str
-    action_mode: str
-    scenarios: tuple[Scenario, ...]
-    tasks: tuple[str, ...]
-    policies: tuple[PolicySpec, ...]
-    training_seeds: tuple[int, ...]
-    resolved: dict
-    """The config with defaults filled and paths made absolute (written to config.yml)."""
-
-    def units(self) -> list[Unit]:
-        """Training units first (policy, task, scenario, seed), then evaluations."""
-        train, evals = [], []
-        for sc in self.scenarios:
-            for p in self.policies:
-                if p.name in FIXED_POLICIES:
-                    evals.append(Unit("eval", f"{p.label}-{sc.label}", p, sc, None, None))
-                    continue
-                for task in p.tasks:
-                    for seed in self.training_seeds:
-                        uid = f"{p.label}-{task}-{sc.label}-s{seed}"
-                        train.append(Unit("train", uid, p, sc, task, seed))
-                        evals.append(Unit("eval", uid, p, sc, task, seed, depends=uid))
-        return train + evals
-
-
-def _fail(key: str, message: str):
-    raise ConfigError(f"config key {key!r}: {message}")
-
-
-def _int(value, key: str, low: int = 0, high: int | None = None) -> int:
-    if isinstance(value, bool) or not isinstance(value, int) or value < low or (high is not None and value >= high):
-        bound = f">= {low}" + (f" and < {high}" if high is not None else "")
-        _fail(key, f"must be an integer {bound}, got {value!r}")
-    return value
-
-
-def load_config(path: os.PathLike) -> Experiment:
-    """Read and validate an experiment config (see the module docstring)."""
-    from baselines.tasks import TASKS
-    from baselines.train import ALGOS, SEED_STRIDE, WRAPPERS, ConfigError as TrainConfigError, load_hyperparams
-
-    path = pathlib.Path(path)
-    try:
-        data = yaml.safe_load(path.read_text())
-    except OSError as exc:
-        raise ConfigError(f"config {str(path)!r}: {exc.strerror}") from None
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"config {str(path)!r} is not valid YAML: {str(exc).splitlines()[0]}") from None
-    if not isinstance(data, dict):
-        raise ConfigError(f"config {str(path)!r} must be a mapping of keys")
-    unknown = set(data) - TOP_KEYS
-    if unknown:
-        _fail(sorted(unknown)[0], f"unknown key (allowed: {', '.join(sorted(TOP_KEYS))})")
-    for key in ("name", "scenarios", "policies"):
-        if key not in data:
-            _fail(key, "is required")
-    base = path.resolve().parent
-    name = data["name"]
-    if not (isinstance(name, str) and _NAME.match(name)):
-        _fail("name", f"must be letters, digits, - and _, got {name!r}")
-    action_mode = data.get("action_mode", "torque")
-    if action_mode not in ("torque", "velocity"):
-        _fail("action_mode", f"must be torque or velocity, got {action_mode!r}")
-    tasks = data.get("tasks", ["transport"])
-    if not (isinstance(tasks, list) and tasks and all(t in TASKS for t in tasks)) or len(set(tasks)) != len(tasks):
-        _fail("tasks", f"must be a non-empty list of distinct tasks from {TASKS}, got {tasks!r}")
-    evaluation = data.get("evaluation", {})
-    if not isinstance(evaluation, dict) or set(evaluation) - {"episodes", "seed"}:
-        _fail("evaluation", f"must be a mapping with keys episodes and seed, got {evaluation!r}")
-    episodes = _int(evaluation.get("episodes", 3), "evaluation.episodes", 1)
-    eval_seed = _int(evaluation.get("seed", 0), "evaluation.seed", 0)
-    seeds = data.get("training_seeds", [0])
-    if not (isinstance(seeds, list) and seeds) or len(set(map(str, seeds))) != len(seeds):
-        _fail("training_seeds", f"must be a non-empty list of distinct integers, got {seeds!r}")
-    seeds = tuple(_int(s, "training_seeds", 0, SEED_STRIDE) for s in seeds)
-
-    scenarios, labels = [], set()
-    if not (isinstance(data["scenarios"], list) and data["scenarios"]):
-        _fail("scenarios", "must be a non-empty list")
-    for i, entry in enumerate(data["scenarios"]):
-        key = f"scenarios[{i}]"
-        if isinstance(entry, dict):
-            if set(entry) - {"name", "seeds"} or "name" not in entry:
-                _fail(key, f"a mapping needs 'name' and may have 'seeds', got {entry!r}")
-            spec, seed_range = entry["name"], entry.get("seeds")
-        else:
-            spec, seed_range = entry, None
-        if not isinstance(spec, str):
-            _fail(key, f"must be a scenario name or path, got {spec!r}")
-        if spec in BUILTIN_NAMES:
-            label = spec
-        else:
-            file = (base / spec) if not pathlib.Path(spec).is_absolute() else pathlib.Path(spec)
-            if not file.is_file():
-                _fail(key, f"{spec!r} is neither a built-in ({', '.join(BUILTIN_NAMES)}) nor a file")
-            from envs.transport.scenario import load_scenario
-
-            try:
-                load_scenario(str(file))
-            except ValueError as exc:
-                _fail(key, f"invalid scenario {spec!r}: {str(exc).splitlines()[0]}")
-            spec, label = str(file), file.stem
-        if seed_range is not None:
-            if not (isinstance(seed_range, list) and len(seed_range) == 2):
-                _fail(f"{key}.seeds", f"must be [start, stop], got {seed_range!r}")
-            start = _int(seed_range[0], f"{key}.seeds", 0, SEED_STRIDE * SEED_STRIDE)
-            stop = _int(seed_range[1], f"{key}.seeds", start + 1, SEED_STRIDE * SEED_STRIDE)
-            ep_seeds = tuple(range(start, stop))
-        else:
-            ep_seeds = tuple(range(eval_seed, eval_seed + episodes))
-        if label in labels:
-            _fail(key, f"scenario {label!r} is listed twice")
-        labels.add(label)
-        scenarios.append(Scenario(spec, label, ep_seeds))
-
-    policies, plabels = [], set()
-    if not (isinstance(data["policies"], list) and data["policies"]):
-        _fail("policies", "must be a non-empty list")
-    for i, entry in enumerate(data["policies"]):
-        key = f"policies[{i}]"
-        entry = {"name": entry} if isinstance(entry, str) else entry
-        if not isinstance(entry, dict) or "name" not in entry:
-            _fail(key, f"must be a policy name or a mapping with 'name', got {entry!r}")
-        unknown = set(entry) - POLICY_KEYS
-        if unknown:
-            _fail(f"{key}.{sorted(unknown)[0]}", f"unknown key (allowed: {', '.join(sorted(POLICY_KEYS))})")
-        pname = entry["name"]
-        if pname not in FIXED_POLICIES + ALGOS:
-            _fail(f"{key}.name", f"must be one of {', '.join(FIXED_POLICIES + ALGOS)}, got {pname!r}")
-        wrapper = entry.get("wrapper", "central")
-        label = entry.get("label", pname if wrapper == "central" else f"{pname}_{wrapper}")
-        if not (isinstance(label, str) and _NAME.match(label)):
-            _fail(f"{key}.label", f"must be letters, digits, - and _, got {label!r}")
-        if label in plabels:
-            _fail(f"{key}.label", f"{label!r} is used twice (give one of them a label)")
-        plabels.add(label)
-        if pname in FIXED_POLICIES:
-            extra = set(entry) - {"name", "label"}
-            if extra:
-                _fail(f"{key}.{sorted(extra)[0]}", f"policy {pname} is not trained and takes no {sorted(extra)[0]}")
-            policies.append(PolicySpec(pname, label))
-            continue
-        if wrapper not in WRAPPERS:
-            _fail(f"{key}.wrapper", f"must be one of {WRAPPERS}, got {wrapper!r}")
-        if pname in ("sac", "td3") and wrapper != "central":
-            _fail(f"{key}.wrapper", f"{pname} runs on the centralized wrapper only")
-        if "timesteps" not in entry:
-            _fail(f"{key}.timesteps", f"is required for learned policy {pname}")
-        timesteps = _int(entry["timesteps"], f"{key}.timesteps", 1)
-        ptasks = entry.get("tasks", tasks)
-        if not (isinstance(ptasks, list) and ptasks and all(t in tasks for t in ptasks)) \
-                or len(set(ptasks)) != len(ptasks):
-            _fail(f"{key}.tasks", f"must be a non-empty list of distinct tasks of the config's {tasks}, got {ptasks!r}")
-        hyper = entry.get("hyperparams")
-        if hyper is not None:
-            file = base / hyper if not pathlib.Path(hyper).is_absolute() else pathlib.Path(hyper)
-            if not file.is_file():
-                _fail(f"{key}.hyperparams", f"{hyper!r} is not a file")
-            hyper = str(file)
-        for task in ptasks:
-            try:
-                load_hyperparams(pname, task, wrapper, hyper)
-            except TrainConfigError as exc:
-                _fail(f"{key}.hyperparams", str(exc))
-        policies.append(PolicySpec(pname, label, wrapper, timesteps, hyper, tuple(ptasks)))
-
-    resolved = {
-        "name": name, "description": data.get("description", ""), "action_mode": action_mode,
-        "scenarios": [{"name": s.spec, "label": s.label, "seeds": list(s.seeds)} for s in scenarios],
-        "tasks": list(tasks),
-        "policies": [dataclasses.asdict(p) | {"tasks": list(p.tasks)} for p in policies],
-        "training_seeds": list(seeds), "evaluation": {"episodes": episodes, "seed": eval_seed},
-    }
-    return Experiment(name, action_mode, tuple(scenarios), tuple(tasks), tuple(policies), seeds, resolved)
+from .config import ConfigError, Experiment, Unit, load_config
 
 
 # ---------------------------------------------------------------------- files
@@ -332,7 +110,7 @@ def _eval_unit(unit: Unit, exp: Experiment, run_dir: pathlib.Path) -> str:
     seeds, trajectory = unit.scenario.seeds, {}
     evaluated = evaluate(unit.policy.name, unit.scenario.spec, len(seeds), seeds[0], exp.action_mode, model=model,
                          progress=False, trajectory=trajectory)
-    fixed = unit.policy.name in FIXED_POLICIES
+    fixed = unit.policy.fixed
     result = {"unit": unit.id, "policy": unit.policy.label, "algo": unit.policy.name,
               "wrapper": None if fixed else unit.policy.wrapper,
               "scenario": unit.scenario.label, "task": unit.task, "training_seed": unit.seed,

@@ -64,7 +64,7 @@ def summary_rows(exp, run_dir: pathlib.Path, results: dict[str, dict]) -> list[d
     for sc in exp.scenarios:
         for task in exp.tasks:
             for p in exp.policies:
-                fixed = p.name in ("expert", "random")
+                fixed = p.fixed
                 if not fixed and task not in p.tasks:
                     continue
                 ids = [f"{p.label}-{sc.label}"] if fixed else [f"{p.label}-{task}-{sc.label}-s{s}" for s in exp.training_seeds]

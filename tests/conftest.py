@@ -8,8 +8,9 @@ os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
 os.environ.setdefault("MPLBACKEND", "Agg")
 
+from envs.transport.env import ACTION_MODES  # noqa: F401  (re-exported for the tests)
+
 BUILTIN_SCENARIOS = ("paper_convex", "paper_concave", "random")
-ACTION_MODES = ("torque", "velocity")
 
 
 def open_scenario(**overrides) -> dict:

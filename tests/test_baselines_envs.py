@@ -28,6 +28,7 @@ from baselines.tasks import make_parallel
 from baselines.tracking import REFERENCE_FIELDS, TrackingParallelEnv, TrackingWeights
 from controllers.expert import ExpertPolicy
 from envs import transport_v0
+from envs.transport.env import ACTION_MODES
 
 BASE_DIM = 71  # the per-agent observation of transport_v0 (the TransportEnv docstring's table)
 AGENTS = ("robot_0", "robot_1", "robot_2")
@@ -319,7 +320,7 @@ def test_tracking_reward_is_the_team_reward_minus_the_penalty():
     assert total_penalty > 0.1  # random actions leave the robots off their references
 
 
-@pytest.mark.parametrize("mode", ["torque", "velocity"])
+@pytest.mark.parametrize("mode", ACTION_MODES)
 def test_smc_on_the_references_is_the_expert_and_reaches_the_goal(mode):
     """The paper's controllers on the generator's rows follow the references (the README's peak
     transport error is 36 mm, torque mode) and bring paper_convex home within max_cycles; the
