@@ -1,5 +1,7 @@
 # Entry points for a fresh machine (see README.md): `make run` (the main job: the quick
-# expert-versus-RL experiment), `make test`, and `make demo` (one expert rollout as a GIF).
+# expert-versus-RL experiment), `make test` (the whole suite), `make test-fast` (without the
+# tests marked slow: trainings, long rollouts, kill-and-resume), and `make demo` (one expert
+# rollout as a GIF).
 # Each creates .venv at the repo root on first use and re-installs only when pyproject.toml changes.
 PYTHON ?= python3
 VENV := .venv
@@ -9,7 +11,7 @@ export SDL_VIDEODRIVER ?= dummy
 export SDL_AUDIODRIVER ?= dummy
 export MPLBACKEND ?= Agg
 
-.PHONY: run demo test
+.PHONY: run demo test test-fast
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -25,3 +27,6 @@ demo: $(STAMP)
 
 test: $(STAMP)
 	$(VENV)/bin/python -m pytest -q -n 2
+
+test-fast: $(STAMP)
+	$(VENV)/bin/python -m pytest -q -n 2 -m "not slow"

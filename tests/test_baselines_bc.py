@@ -147,6 +147,7 @@ def ppo_for(env_factory, seed=0):
                policy_kwargs={"net_arch": [128, 128], "log_std_init": -1.5})
 
 
+@pytest.mark.slow
 def test_behaviour_clone_fits_expert_velocity_commands():
     """Three paper_convex episodes (2 to train, 1 held out), 30 epochs: the clone's validation
     MSE falls well below both its untrained value and the MSE of always answering the mean
@@ -221,6 +222,7 @@ def goal_progress(env, policy, horizon=HORIZON) -> float:
     return float(np.hypot(*(start.goal - start.object_pose[:2])) - np.hypot(*(end.goal - end.object_pose[:2])))
 
 
+@pytest.mark.slow
 def test_bc_run_records_a_falling_validation_loss(track_clone):
     cfg, out, result = track_clone
     bc = json.loads((out / "bc.json").read_text())
@@ -233,6 +235,7 @@ def test_bc_run_records_a_falling_validation_loss(track_clone):
     assert load_demonstrations(out / "demos.npz")["observations"].shape == (bc["demo_steps"], 3, 77)
 
 
+@pytest.mark.slow
 def test_cloned_controller_moves_the_object_and_random_does_not(track_clone):
     _, out, _ = track_clone
     env = transport_v0.parallel_env(scenario="paper_convex", action_mode="velocity")
@@ -248,6 +251,7 @@ def test_cloned_controller_moves_the_object_and_random_does_not(track_clone):
     assert cloned > 0.5 * distance and cloned > max(randoms) + 0.5
 
 
+@pytest.mark.slow
 def test_track_model_evaluates_with_tracking_figures(track_clone, tmp_path):
     """experiments.evaluate on a ``track`` model: the planner runs for its references and the
     JSON carries the transport tracking error like the expert's; the action mode must match."""
@@ -264,6 +268,7 @@ def test_track_model_evaluates_with_tracking_figures(track_clone, tmp_path):
     assert episode["max_tracking_error_m"] >= episode["tracking_rmse_m"]
 
 
+@pytest.mark.slow
 def test_velocity_model_in_torque_mode_is_an_error(track_clone, tmp_path, capsys):
     _, out, _ = track_clone
     code = evaluate.main(["--policy", "bc", "--model", str(out / "final_model.zip"), "--scenario", "paper_convex",

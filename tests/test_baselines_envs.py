@@ -320,6 +320,7 @@ def test_tracking_reward_is_the_team_reward_minus_the_penalty():
     assert total_penalty > 0.1  # random actions leave the robots off their references
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("mode", ACTION_MODES)
 def test_smc_on_the_references_is_the_expert_and_reaches_the_goal(mode):
     """The paper's controllers on the generator's rows follow the references (the README's peak

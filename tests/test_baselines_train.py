@@ -132,6 +132,7 @@ def same_params(a: dict, b: dict) -> bool:
 
 
 # ------------------------------------------------------------------ smoke training
+@pytest.mark.slow
 @pytest.mark.parametrize("name", list(RUNS))
 def test_tiny_run_writes_its_files_and_a_loadable_model(runs, name, tmp_path):
     cfg, out, result = runs.get(name)
@@ -197,6 +198,7 @@ def test_tiny_run_writes_its_files_and_a_loadable_model(runs, name, tmp_path):
         assert same_params(params(best), params(model))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["ppo-central-transport", "ppo-shared-track", "bc_ppo-central-track"])
 def test_learned_policy_feeds_the_model_its_training_layout(runs, name):
     """The evaluation adapter, on the base env's (3, 71) rows, returns what the model answers on
@@ -231,6 +233,7 @@ def write_yaml(path: pathlib.Path, entry: dict) -> pathlib.Path:
     return path
 
 
+@pytest.mark.slow
 def test_resume_after_sigkill_continues_from_the_newest_checkpoint(tmp_path, capsys):
     hyper = write_yaml(tmp_path / "tiny.yml", {"n_envs": 1, "checkpoint_freq": 64, "model": {
         "n_steps": 64, "batch_size": 64, "n_epochs": 1, "policy_kwargs": {"net_arch": [32, 32]}}})
@@ -286,6 +289,7 @@ def test_resume_after_sigkill_continues_from_the_newest_checkpoint(tmp_path, cap
     assert err.count("\n") == 1 and "--resume takes no other options (got --timesteps)" in err
 
 
+@pytest.mark.slow
 def test_off_policy_resume_reloads_the_replay_buffer(runs, tmp_path, monkeypatch):
     """A SAC run cut after its first checkpoint (the later files removed, as a kill would have
     left it) resumes with that checkpoint's model and replay buffer."""
@@ -401,6 +405,7 @@ def run_evaluate(tmp_path, *args, name="r.json"):
     return code, (json.loads(path.read_text()) if path.exists() else None)
 
 
+@pytest.mark.slow
 def test_learned_model_results_have_the_expert_schema(runs, tmp_path):
     cfg, out, _ = runs.get("ppo-central-transport")
     model = out / "final_model.zip"
@@ -417,6 +422,7 @@ def test_learned_model_results_have_the_expert_schema(runs, tmp_path):
     assert learned["mean_control_ms"] > 0 and learned["per_episode"][0]["steps"] >= 1
 
 
+@pytest.mark.slow
 def test_learned_policy_errors(runs, tmp_path, capsys):
     _, ppo_dir, _ = runs.get("ppo-central-transport")
     _, velocity_dir, _ = runs.get("ppo-shared-track")  # trained in velocity mode
@@ -436,6 +442,7 @@ def test_learned_policy_errors(runs, tmp_path, capsys):
         assert err.count("\n") == 1 and message in err, (args, err)
 
 
+@pytest.mark.slow
 def test_checkpoints_load_with_their_folders_config(runs):
     cfg, out, _ = runs.get("ppo-central-transport")
     _, checkpoint = T.latest_checkpoint(out)
@@ -445,6 +452,7 @@ def test_checkpoints_load_with_their_folders_config(runs):
 
 
 # ------------------------------------------------------------------ determinism
+@pytest.mark.slow
 def test_same_config_and_seed_train_the_same_model(tmp_path):
     def run(seed, name):
         cfg = T.TrainConfig("ppo", "transport", "paper_convex", 128, seed, "central", "torque",
@@ -462,6 +470,7 @@ def test_same_config_and_seed_train_the_same_model(tmp_path):
     assert not np.array_equal(other.predict(obs, deterministic=True)[0], prediction)
 
 
+@pytest.mark.slow
 def test_the_command_line_shows_sb3s_progress_bar(tmp_path, capsys):
     """Without --no-progress the CLI runs SB3's progress bar (it needs tqdm and rich, which the
     learn extra installs) and still trains to the budget."""

@@ -46,6 +46,7 @@ def test_expert_results_follow_the_schema(tmp_path):
     assert ep["scenario"] == "paper_concave" and ep["phase"] == "transport"
 
 
+@pytest.mark.slow
 def test_random_policy_has_no_tracking_and_seeds_follow_the_episode(tmp_path):
     code, res = run(tmp_path, "--policy", "random", "--scenario", "random", "--episodes", "3", "--seed", "40",
                     "--action-mode", "velocity")
@@ -58,6 +59,7 @@ def test_random_policy_has_no_tracking_and_seeds_follow_the_episode(tmp_path):
     assert len({e["kind"] + str(e["final_goal_distance_m"]) for e in res["per_episode"]}) == 3
 
 
+@pytest.mark.slow
 def test_same_seed_gives_the_same_numbers(tmp_path):
     args = ("--policy", "expert", "--scenario", "random", "--episodes", "2", "--seed", "7")
     _, first = run(tmp_path, *args, name="a.json")
@@ -67,6 +69,7 @@ def test_same_seed_gives_the_same_numbers(tmp_path):
     assert without_timing(other) != without_timing(first)
 
 
+@pytest.mark.slow
 def test_scenario_file_and_render(tmp_path):
     scenario = tmp_path / "mine.yaml"
     scenario.write_text(yaml.safe_dump({
@@ -111,6 +114,7 @@ def test_out_that_is_a_directory_is_refused_before_running(tmp_path, capsys):
     assert code == 2 and "is a directory" in err and err.count("\n") == 1
 
 
+@pytest.mark.slow
 def test_random_policy_episodes_are_reproducible_on_their_own(tmp_path):
     _, two = run(tmp_path, "--policy", "random", "--scenario", "paper_convex", "--episodes", "2", "--seed", "5",
                  name="two.json")

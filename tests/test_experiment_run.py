@@ -81,6 +81,7 @@ def read_csv(path: pathlib.Path) -> list[dict]:
 
 
 # ---------------------------------------------------------------------- end to end
+@pytest.mark.slow
 def test_tiny_config_end_to_end_and_a_report_that_survives_missing_files(tmp_path):
     config = tiny_config(tmp_path)
     out = tmp_path / "run"
@@ -336,6 +337,7 @@ def test_summary_rows_average_over_training_seeds(tmp_path):
 
 # ---------------------------------------------------------------------- resume after a kill (last: it runs
 # on the other xdist worker than the end-to-end test)
+@pytest.mark.slow
 def test_resume_after_sigkill_gives_the_uninterrupted_results(tmp_path):
     config = fixed_config(tmp_path)
     killed = tmp_path / "killed"
