@@ -57,7 +57,7 @@ import time
 import numpy as np
 import yaml
 
-from envs.files import atomic_save, atomic_write, write_json
+from envs.files import atomic_save, atomic_write, read_yaml, write_json
 from envs.transport.env import ACTION_MODES
 from envs.transport.scenario import BUILTIN_NAMES
 
@@ -89,12 +89,7 @@ def load_hyperparams(algo: str, task: str, wrapper: str, path: os.PathLike | Non
     """The resolved hyperparameters of ``algo`` for ``task`` and ``wrapper`` (see the module
     docstring); raises ``ConfigError`` naming a missing task or an unknown key."""
     path = pathlib.Path(path) if path is not None else HYPERPARAMS_DIR / f"{algo}.yml"
-    try:
-        table = yaml.safe_load(path.read_text())
-    except OSError as exc:
-        raise ConfigError(f"hyperparameter file {str(path)!r}: {exc.strerror}") from None
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"hyperparameter file {str(path)!r} is not valid YAML: {str(exc).splitlines()[0]}") from None
+    table = read_yaml(path, "hyperparameter file", ConfigError)
     if not isinstance(table, dict) or task not in table:
         raise ConfigError(f"hyperparameter file {str(path)!r} has no entry for task {task!r}")
     entry = copy.deepcopy(table[task])

@@ -3,7 +3,8 @@
 Files written atomically: to a temporary name beside the target, then renamed over it, so a
 killed write never leaves a partial file under the target's name (a resume trusts only
 complete files). Used by training (checkpoints, models, records), the demonstration datasets,
-the evaluation and the experiment runner. ``progress_bar``: a tqdm bar on stderr, or a stand-in
+the report and the experiment runner. ``read_yaml``: a YAML file with one-line errors (the
+experiment and hyperparameter configs). ``progress_bar``: a tqdm bar on stderr, or a stand-in
 with the same methods where tqdm (an optional dependency, imported lazily) is missing."""
 
 from __future__ import annotations
@@ -41,6 +42,19 @@ def atomic_write(path: os.PathLike, data: str | bytes) -> None:
 def write_json(path: os.PathLike, data) -> None:
     """``data`` as indented JSON (NaN is an error: JSON has none), atomically."""
     atomic_write(path, json.dumps(data, indent=2, allow_nan=False))
+
+
+def read_yaml(path: os.PathLike, what: str, error: type[Exception] = ValueError):
+    """The YAML document in ``path``. An unreadable file or invalid YAML raises ``error`` with one
+    line naming ``what`` (e.g. "config") and the path."""
+    import yaml
+
+    try:
+        return yaml.safe_load(pathlib.Path(path).read_text())
+    except OSError as exc:
+        raise error(f"{what} {str(path)!r}: {exc.strerror}") from None
+    except yaml.YAMLError as exc:
+        raise error(f"{what} {str(path)!r} is not valid YAML: {str(exc).splitlines()[0]}") from None
 
 
 class _NoBar:

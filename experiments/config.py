@@ -13,11 +13,10 @@ import os
 import pathlib
 import re
 
-import yaml
-
 from baselines.tasks import TASKS
 from baselines.train import ALGOS, OFF_POLICY, SEED_STRIDE, WRAPPERS, load_hyperparams
 from baselines.train import ConfigError as TrainConfigError
+from envs.files import read_yaml
 from envs.transport.env import ACTION_MODES
 from envs.transport.scenario import BUILTIN_NAMES
 
@@ -335,12 +334,7 @@ def load_config(path: os.PathLike) -> Experiment:
     """Read and check an experiment config (see ``experiments.run``); paths in it are relative
     to its folder. Raises ``ConfigError`` naming the bad key."""
     path = pathlib.Path(path)
-    try:
-        data = yaml.safe_load(path.read_text())
-    except OSError as exc:
-        raise ConfigError(f"config {str(path)!r}: {exc.strerror}") from None
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"config {str(path)!r} is not valid YAML: {str(exc).splitlines()[0]}") from None
+    data = read_yaml(path, "config", ConfigError)
     if not isinstance(data, dict):
         raise ConfigError(f"config {str(path)!r} must be a mapping of keys")
     unknown = set(data) - TOP_KEYS
