@@ -6,8 +6,8 @@
         --episodes 20 --seed 0 --out r.json
 
 Episode i is reset with seed ``--seed + i`` (with ``--scenario random`` that draws scenario i).
-Every policy goes through the same loop and answers ``predict(observation, state,
-episode_start, deterministic)`` (``controllers.policy``).
+Every policy goes through the project's one episode loop (``controllers.rollout``) and answers
+``predict(observation, state, episode_start, deterministic)`` (``controllers.policy``).
 
 The JSON written to ``--out`` (all times in seconds, lengths in metres):
 

@@ -22,7 +22,8 @@ training_seeds: [0, 1]           # one model per learned policy x task x scenari
 evaluation: {episodes: 3, seed: 0}   # per fixed scenario: episodes with reset seeds seed, seed+1, ...
 ```
 
-Everything is validated before any work starts; an error names the bad key (exit code 2).
+The config is read into the frozen dataclasses of ``experiments.config`` (``load_config``), all
+checked before any work starts; an error names the bad key (exit code 2).
 Learned policies are trained on the scenario they are evaluated on (``random``: on random
 scenarios from the training seeds, which never overlap evaluation seeds; see
 ``baselines.train``). The expert and random policy do not learn and have no task: they are
