@@ -57,9 +57,10 @@ import time
 import numpy as np
 import yaml
 
+from envs.files import atomic_save, atomic_write, read_yaml, write_json
+from envs.transport.env import ACTION_MODES
 from envs.transport.scenario import BUILTIN_NAMES
 
-from .files import atomic_save, atomic_write, write_json
 from .tasks import TASKS
 
 ALGOS = ("ppo", "sac", "td3", "bc", "bc_ppo")
@@ -88,12 +89,7 @@ def load_hyperparams(algo: str, task: str, wrapper: str, path: os.PathLike | Non
     """The resolved hyperparameters of ``algo`` for ``task`` and ``wrapper`` (see the module
     docstring); raises ``ConfigError`` naming a missing task or an unknown key."""
     path = pathlib.Path(path) if path is not None else HYPERPARAMS_DIR / f"{algo}.yml"
-    try:
-        table = yaml.safe_load(path.read_text())
-    except OSError as exc:
-        raise ConfigError(f"hyperparameter file {str(path)!r}: {exc.strerror}") from None
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"hyperparameter file {str(path)!r} is not valid YAML: {str(exc).splitlines()[0]}") from None
+    table = read_yaml(path, "hyperparameter file", ConfigError)
     if not isinstance(table, dict) or task not in table:
         raise ConfigError(f"hyperparameter file {str(path)!r} has no entry for task {task!r}")
     entry = copy.deepcopy(table[task])
@@ -164,8 +160,8 @@ class TrainConfig:
         check_choices(self.algo, self.task, self.wrapper)
         if self.algo in OFF_POLICY and self.wrapper != "central":
             raise ConfigError(f"--algo {self.algo} runs on the centralized wrapper only (--wrapper central)")
-        if self.action_mode not in ("torque", "velocity"):
-            raise ConfigError(f"--action-mode must be torque or velocity, got {self.action_mode!r}")
+        if self.action_mode not in ACTION_MODES:
+            raise ConfigError(f"--action-mode must be {' or '.join(ACTION_MODES)}, got {self.action_mode!r}")
         if isinstance(self.timesteps, bool) or not (isinstance(self.timesteps, int) and self.timesteps >= 1):
             raise ConfigError(f"--timesteps must be an integer >= 1, got {self.timesteps!r}")
         if isinstance(self.seed, bool) or not (isinstance(self.seed, int) and 0 <= self.seed < SEED_STRIDE):
