@@ -1,6 +1,6 @@
 """Benchmark of plan_path (Lazy Theta* and Theta*) against the visibility-graph optimum.
 
-Prints, over a seeded set of random maps (``controllers.planning.random_maps``, 6 m x 6 m,
+Prints, over a seeded set of random maps (``benchmarks.random_maps``, 6 m x 6 m,
 10 obstacles, 0.2 m clearance, 0.05 m grid): planning time per call (median, 90th percentile,
 max; grid building included, as plan_path does it), line-of-sight checks and node expansions,
 and the path-length ratio to the exact shortest path, with and without the exact-geometry
