@@ -1,4 +1,4 @@
-"""Adaptive integral sliding-mode wheel-torque controller (Eqs. 37-44, METHOD.md section 6).
+"""Adaptive integral sliding-mode wheel-torque controller (Eqs. 37-44, docs/method.md#ismc).
 
 For each robot, with the commanded body velocity V_d = (v_d, omega_d) from the kinematic law
 and the measured V = (v, omega):

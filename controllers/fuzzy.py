@@ -1,4 +1,4 @@
-"""Fuzzy tuning of the sliding-mode switching gains (paper Eq. 36, METHOD.md section 5).
+"""Fuzzy tuning of the sliding-mode switching gains (paper Eq. 36, docs/method.md#kinematic-smc).
 
 One single-input single-output fuzzy system per switching function s_k:
 

@@ -1,6 +1,6 @@
 """Kinematic sliding-mode tracking controller with fuzzy switching gains (Eqs. 26-36).
 
-METHOD.md section 5 restores the equations. For each robot, with reference pose
+docs/method.md#kinematic-smc restores the equations. For each robot, with reference pose
 q_w = (x_w, y_w, theta_w), reference speeds v_w, omega_w and reference acceleration dv_w/dt:
 
     robot-frame error (Eq. 26)      [x_E, y_E, theta_E] = Rot(-theta_c) (q_w - q_c), theta_E wrapped

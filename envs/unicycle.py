@@ -1,7 +1,7 @@
 """Plain numpy plant of Eqs. 2-3 for controller analysis (not the pymunk env).
 
 State per robot: pose q = (x [m], y [m], theta [rad]) and body velocity V = (v [m/s],
-omega [rad/s]). Dynamics (METHOD.md section 1):
+omega [rad/s]). Dynamics (docs/method.md#robot-model):
 
     x' = v cos theta,  y' = v sin theta,  theta' = omega                        (Eq. 1-2)
     M_true V' + tau_d = B tau,  M_true = diag(mass_scale m, inertia_scale I),

@@ -69,7 +69,7 @@ SHORT_DURATION = 3.0
 
 @dataclasses.dataclass(frozen=True)
 class PaperRun:
-    """One of the paper's transport runs (Section 5, METHOD.md section 7)."""
+    """One of the paper's transport runs (Section 5, docs/method.md#paper-runs)."""
 
     name: str
     """Run name (the key in tracking.json)."""

@@ -1,4 +1,4 @@
-"""The world's physics against the paper's model (METHOD.md section 1) and Coulomb friction."""
+"""The world's physics against the paper's model (docs/method.md#robot-model) and Coulomb friction."""
 
 from __future__ import annotations
 

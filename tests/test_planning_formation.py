@@ -1,4 +1,4 @@
-"""Proper points (METHOD.md section 2) and the paper's two runs (issue 4)."""
+"""Proper points (docs/method.md#proper-points) and the paper's two runs (issue 4)."""
 
 from __future__ import annotations
 
@@ -96,7 +96,7 @@ def test_invariants_on_every_selected_formation(name):
 
 
 def test_rectangle_different_edges_is_rejected_as_a_squeeze():
-    # followers on opposite parallel sides push nowhere along u (METHOD.md 2b caveat)
+    # followers on opposite parallel sides push nowhere along u (docs/method.md#push-caveat)
     cands = formation_candidates(SHAPES["rectangle"], R)
     assert all(c.kind != "different_edges" for c in cands)
     # a square with edges under 2R + k_min has no formation at all; at 0.6 m it gets k = 0.3 m

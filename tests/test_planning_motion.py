@@ -1,4 +1,4 @@
-"""Approach plans and transport references (METHOD.md sections 3-4, issue 4)."""
+"""Approach plans and transport references (docs/method.md#paths-and-approach and #transport, issue 4)."""
 
 from __future__ import annotations
 

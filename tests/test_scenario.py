@@ -78,7 +78,7 @@ _DELETE = object()
 def test_builtins_load_with_paper_robot_starts(name):
     scenario = load_scenario(name, robot_radius=R)
     assert scenario.name == name
-    # METHOD.md section 7: both runs start from these poses, the first the leader.
+    # docs/method.md#paper-runs: both runs start from these poses, the first the leader.
     assert scenario.robots == ((0.2, 1.7, 0.0), (0.2, 0.2, 0.0), (0.2, 1.0, 0.0))
     assert scenario.kind == ("convex" if name == "paper_convex" else "concave")
     assert geometry.signed_area(scenario.object_vertices) > 0

@@ -1,4 +1,4 @@
-"""Planning for the three-robot transport (METHOD.md sections 2-4): pure geometry.
+"""Planning for the three-robot transport (docs/method.md#proper-points, #paths-and-approach and #transport): pure geometry.
 
 - :func:`plan_path` (Lazy) Theta* paths on a conservative grid with exact start/goal
   (``theta_star``), checked against :func:`visibility_shortest_path` (``visibility``);

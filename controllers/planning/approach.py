@@ -1,4 +1,4 @@
-"""Approaching the proper points (METHOD.md section 3, the paper's Section 3.2).
+"""Approaching the proper points (docs/method.md#paths-and-approach, the paper's Section 3.2).
 
 Each robot follows a Lazy Theta* path to its proper point, with the object inflated by the robot
 radius (less ``object_slack``, since a follower's proper point touches the object), the obstacles

@@ -1,4 +1,4 @@
-"""Proper points: where the three robots stand around the object (METHOD.md section 2).
+"""Proper points: where the three robots stand around the object (docs/method.md#proper-points).
 
 Object corners X_1..X_n are normalised to counter-clockwise order. For edge j: centre C_j
 (Eqs. 4-5), direction alpha_j (Eq. 6), inward normal n_in,j (left of a CCW edge) and
@@ -21,7 +21,7 @@ d_f = d_j + 2R + delta; for 2b it equals Eq. 23 (d_(j+1) + 2R + delta) when m li
 edge j+1 as in the paper's Fig. 3, and keeps the leader delta clear of the object otherwise
 (Eq. 23 taken literally leaves the leader far off a rectangle's side).
 
-Choosing (the paper leaves it implicit, METHOD.md): every candidate whose discs clear the object,
+Choosing (the paper leaves it implicit, docs/method.md#formation-choice): every candidate whose discs clear the object,
 each other (by ``k_min``), the obstacles and the walls, and (2b) whose followers push usefully
 (n_in . u >= ``min_push`` at both contacts); best match of u with the wanted direction, ties
 broken by the total distance from the robots' starts when given.
@@ -52,7 +52,7 @@ class NoFormationError(ValueError):
 
 @dataclasses.dataclass(frozen=True)
 class FormationParams:
-    """Free parameters of the proper-point construction (METHOD.md section 2)."""
+    """Free parameters of the proper-point construction (docs/method.md#proper-points)."""
 
     k: float = 0.8
     """Gap between the two followers' discs in the same-edge formation [m] (Eq. 9,
@@ -66,7 +66,7 @@ class FormationParams:
     delta: float = 0.02
     """delta: gap between the leader's disc and the object's far side [m] (Eqs. 15, 23)."""
     min_push: float = 0.1
-    """Least n_in . u at a different-edges follower's contact [-] (METHOD.md 2b caveat: a
+    """Least n_in . u at a different-edges follower's contact [-] (docs/method.md#push-caveat: a
     follower whose contact normal is nearly perpendicular to u only squeezes the object)."""
     obstacle_margin: float = 0.05
     """Extra distance [m] every robot disc keeps from obstacles and walls at its proper point."""
@@ -298,7 +298,7 @@ def ranked_formations(vertices: Sequence[Sequence[float]], robot_radius: float,
 def assign_robots(starts: np.ndarray, points: np.ndarray, obstacles: Sequence[PlannerObstacle], arena: Sequence[float],
                   object_vertices: Sequence[Sequence[float]] | None, robot_radius: float,
                   pin_leader: bool = True, resolution: float = 0.05) -> tuple[int, int, int]:
-    """Robot-to-point assignment by least total path length (METHOD.md section 2).
+    """Robot-to-point assignment by least total path length (docs/method.md#proper-points).
 
     ``starts`` (3, 2) or (3, 3) robot positions [m]; ``points`` (3, 2) [leader, follower 1,
     follower 2]; ``obstacles`` typed scenario obstacles (or shapely geometries); ``arena``

@@ -1,6 +1,6 @@
 """Inflated geometry and the conservative occupancy grid that the planners search.
 
-Conventions (METHOD.md sections 3-4): the arena is ``[0, W] x [0, H]`` metres with walls on its
+Conventions (docs/method.md#paths-and-approach and #transport): the arena is ``[0, W] x [0, H]`` metres with walls on its
 border; an obstacle is one of the scenario's typed obstacles (``CircleObstacle``,
 ``PolygonObstacle`` from ``envs.transport.scenario``, plain data) or a shapely geometry. "Inflating by a clearance c" means taking
 the Minkowski sum with a disc of radius c; every inflated polygon built here CONTAINS the true

@@ -3,7 +3,7 @@
 Theta* (Nash, Daniel, Koenig, Felner, AAAI 2007) is A* whose parent pointers may skip to any
 node in line of sight, giving any-angle paths; Lazy Theta* (Nash, Koenig, Tovey, AAAI 2010)
 assumes line of sight when it generates a node and checks it once, when the node is expanded,
-falling back to the best expanded neighbour. METHOD.md section 3 uses them for every path.
+falling back to the best expanded neighbour. docs/method.md#paths-and-approach uses them for every path.
 
 Nodes are the centres of free cells, 8-connected; a diagonal move needs both side cells free
 (no corner cutting). The start and the goal are extra nodes at their exact positions, linked
@@ -282,7 +282,7 @@ def tighten(space: FreeSpace, path: np.ndarray, passes: int = TIGHTEN_PASSES) ->
 
 def plan_path(start: Sequence[float], goal: Sequence[float], obstacles: Sequence, *, clearance: float,
               arena: Sequence[float], resolution: float = 0.05, algorithm: str = "lazy") -> np.ndarray:
-    """Any-angle collision-free path [m] from ``start`` to ``goal`` (METHOD.md section 3).
+    """Any-angle collision-free path [m] from ``start`` to ``goal`` (docs/method.md#paths-and-approach).
 
     Args:
         start, goal: ``(x, y)`` [m]; kept exactly (``path[0] == start``, ``path[-1] == goal``).

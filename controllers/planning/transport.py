@@ -1,4 +1,4 @@
-"""The formation's transport reference (METHOD.md section 4, the paper's Section 3.3).
+"""The formation's transport reference (docs/method.md#transport, the paper's Section 3.3).
 
 The object and the three robots move as one rigid body. Its reference point is the object's
 centroid c; its path is

@@ -2,7 +2,7 @@
 
 Among polygonal obstacles the shortest path bends only at obstacle corners, so it is the
 shortest path in the graph whose nodes are the corners of the free space plus the start and
-the goal, and whose edges are the mutually visible pairs (METHOD.md section 3). Used to measure
+the goal, and whose edges are the mutually visible pairs (docs/method.md#paths-and-approach). Used to measure
 Theta*'s path quality on the same inflated geometry (:class:`~.geometry.FreeSpace`).
 """
 

@@ -1,6 +1,6 @@
 """Physical parameters of the robots (pure data, no simulator import).
 
-Every symbol follows METHOD.md section 1 (the paper's Eqs. 1-3). The defaults are the paper's
+Every symbol follows docs/method.md#robot-model (the paper's Eqs. 1-3). The defaults are the paper's
 Section 5 values; the robot body radius, the torque limit and the traction coefficient are not
 given by the paper and are the project's choices, documented per field.
 
@@ -33,7 +33,7 @@ class RobotParams:
     """m: robot mass [kg] (paper Section 5)."""
     inertia: float = 2.325
     """I: yaw moment of inertia about the axle centre [kg m^2] (paper Section 5; very large
-    for a 7.52 kg robot, see METHOD.md section 1 and the ``PLAUSIBLE_ROBOT`` preset)."""
+    for a 7.52 kg robot, see docs/method.md#robot-model and the ``PLAUSIBLE_ROBOT`` preset)."""
     radius: float = 0.15
     """R_robot: radius of the robot's circular body [m]. Not given by the paper; 0.15 m covers
     the 2b = 0.263 m axle with 18 mm to spare on each side for the wheels."""

@@ -2,7 +2,7 @@
 
 Top-down, gravity 0. Units are SI throughout: metres, seconds, kilograms, radians, newtons.
 
-* Robots (METHOD.md section 1, Eqs. 1-3): dynamic circle bodies whose centre is the axle
+* Robots (docs/method.md#robot-model, Eqs. 1-3): dynamic circle bodies whose centre is the axle
   centre O_i. Each physics substep adds the wheel-torque accelerations of Eq. 3,
   dv/dt = (tau_1 + tau_2) / (r m) along the heading and domega/dt = b (tau_1 - tau_2) / (r I),
   then enforces the no-slip constraint of Eq. 1 by a lateral impulse bounded by wheel-ground
@@ -159,7 +159,7 @@ def _substeps(space, handles, accessors, items, servo, substeps: int, dt: float,
                 v = v + a0
                 w = w + a1
             else:
-                # PI servo on (v, omega): u = kp e + ki int e, tau = A^-1 u (METHOD.md section 1),
+                # PI servo on (v, omega): u = kp e + ki int e, tau = A^-1 u (docs/method.md#velocity-servo),
                 # both wheels scaled together at the torque limit; no integration while saturated.
                 ev = a0 - v
                 ew = a1 - w
@@ -389,7 +389,7 @@ class World:
                 velocity error e (critically damped, time constant T =
                 ``PhysicsParams.velocity_servo_time_constant``; the integral removes the
                 steady-state lag under load, such as pushing the object) is mapped to wheel
-                torques through tau = A^-1 u (METHOD.md section 1); both torques are scaled down
+                torques through tau = A^-1 u (docs/method.md#velocity-servo); both torques are scaled down
                 together if either exceeds tau_max (keeping the commanded curvature), and the
                 integral is frozen while saturated (anti-windup).
             velocity_mode: selects the meaning of ``command``.
