@@ -31,8 +31,9 @@ class CentralTransportEnv(gymnasium.Env):
     ``info["is_success"]`` as in the base env (SB3's EvalCallback and Monitor read it).
 
     ## Infos
-    robot_0's info (the team's ``is_success``, ``collisions``, ``reward_terms``); for ``track``,
-    ``tracking_error_m`` and ``heading_error_rad`` are the three robots' means.
+    robot_0's info (the team's ``is_success``, ``collisions``, ``contacts`` and the reward terms
+    ``reward_progress`` ... ``reward_total``, all flat numbers); for ``track``, ``tracking_error_m``
+    and ``heading_error_rad`` are the three robots' means, and ``phase_index`` the planner's.
 
     ## Arguments
     ``task`` (``"transport"`` or ``"track"``), ``tracking`` (``TrackingWeights``, track only),

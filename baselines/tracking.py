@@ -21,7 +21,7 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
-from controllers.expert import ExpertParams, ExpertPolicy
+from controllers.expert import PHASES, ExpertParams, ExpertPolicy
 from envs.transport.angles import wrap_angle
 
 REFERENCE_FIELDS = ("ref_x", "ref_y", "ref_cos", "ref_sin", "ref_v", "ref_omega")
@@ -147,8 +147,9 @@ class TrackingParallelEnv(ParallelEnv):
 
     Reward per agent: the base team reward minus ``weights.position`` x its position error [m]
     minus ``weights.heading`` x its heading error [rad], both to the reference of the new step.
-    ``infos[a]`` adds ``tracking_error_m`` and ``heading_error_rad`` (that agent's) and
-    ``phase`` (the planner's phase).
+    ``infos[a]`` adds ``tracking_error_m`` [m] and ``heading_error_rad`` [rad] (that agent's) and
+    ``phase_index`` (int: the planner's phase as its index in ``controllers.expert.PHASES``), so
+    every info entry stays a flat number, as in the base env.
 
     Actions, episode end, seeding: those of the base env (the planner is deterministic).
     """
@@ -191,7 +192,7 @@ class TrackingParallelEnv(ParallelEnv):
         for i, a in enumerate(self.possible_agents):
             if a in infos:
                 infos[a].update(tracking_error_m=float(position[i]), heading_error_rad=float(heading[i]),
-                                phase=self.generator.phase)
+                                phase_index=PHASES.index(self.generator.phase))
         return out, position, heading
 
     def reset(self, seed: int | None = None, options: dict | None = None):

@@ -56,7 +56,11 @@ from .planning import NoFormationError, NoPathError
 from .planning.strategy import DEFAULT_STRATEGY, Plan, PlanningError, StrategyParams, make_plan
 from .presets import ControllerPreset, get_preset
 
-__all__ = ["ExpertParams", "ExpertPolicy", "Plan", "PlanningError"]
+__all__ = ["PHASES", "ExpertParams", "ExpertPolicy", "Plan", "PlanningError"]
+
+PHASES = ("calculate", "approach", "transport", "backoff")
+"""The expert's phases (``ExpertPolicy.phase``), numbered by their index here (the tracking env
+reports ``PHASES.index(phase)`` as the flat info entry ``phase_index``)."""
 
 
 @dataclasses.dataclass(frozen=True)

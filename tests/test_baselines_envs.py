@@ -26,9 +26,9 @@ from baselines.centralized import CentralTransportEnv
 from baselines.shared import SharedVecEnv
 from baselines.tasks import make_parallel
 from baselines.tracking import REFERENCE_FIELDS, TrackingParallelEnv, TrackingWeights
-from controllers.expert import ExpertPolicy
+from controllers.expert import PHASES, ExpertPolicy
 from envs import transport_v0
-from envs.transport.env import ACTION_MODES
+from envs.transport.env import ACTION_MODES, REWARD_INFO_KEYS
 
 BASE_DIM = 71  # the per-agent observation of transport_v0 (the TransportEnv docstring's table)
 AGENTS = ("robot_0", "robot_1", "robot_2")
@@ -312,8 +312,9 @@ def test_tracking_reward_is_the_team_reward_minus_the_penalty():
             heading = abs(wrap(rows[i, 2] - snap.robot_poses[i, 2]))
             assert infos[a]["tracking_error_m"] == pytest.approx(position, abs=1e-12)
             assert infos[a]["heading_error_rad"] == pytest.approx(heading, abs=1e-12)
-            assert infos[a]["phase"] == track.generator.phase
-            assert infos[a]["reward_terms"] == base_infos[a]["reward_terms"]
+            assert infos[a]["phase_index"] == PHASES.index(track.generator.phase)
+            for key in REWARD_INFO_KEYS:
+                assert infos[a][key] == base_infos[a][key]
             penalty = 3.0 * position + 0.5 * heading
             assert rewards[a] == pytest.approx(base_rewards[a] - penalty, abs=1e-9)
             total_penalty += penalty
@@ -342,7 +343,7 @@ def test_smc_on_the_references_is_the_expert_and_reaches_the_goal(mode):
     steps = len(errors) - 1
     assert all(terms.values()) and not any(truncs.values()) and infos["robot_0"]["is_success"]
     assert steps < env.unwrapped.max_cycles
-    assert infos["robot_0"]["phase"] == "transport" and len(env.generator.transport_errors) > 0
+    assert infos["robot_0"]["phase_index"] == PHASES.index("transport") == 2 and len(env.generator.transport_errors) > 0
     assert errors.max() < 0.05 and errors.mean() < 0.01
     _, idle, *_ = run(False, steps)
     assert idle.mean() > 0.3 and idle.mean() > 30 * errors.mean()

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from envs import transport_v0
-from envs.transport.env import RewardWeights
+from envs.transport.env import REWARD_INFO_KEYS, RewardWeights
 from envs.transport.params import RobotParams
 from envs.transport.snapshot import Snapshot
 from tests.conftest import open_scenario
@@ -33,10 +33,12 @@ def test_progress_term_is_weight_times_distance_decrease():
         after = env.snapshot().object_pose[:2]
         goal = np.array(sc["goal"])
         expected = 7.0 * (np.linalg.norm(goal - before) - np.linalg.norm(goal - after))
-        terms = infos["robot_0"]["reward_terms"]
-        assert terms["progress"] == pytest.approx(expected, abs=1e-12)
-        assert rewards["robot_0"] == rewards["robot_2"] == pytest.approx(terms["total"])
-        total_progress += terms["progress"]
+        info = infos["robot_0"]
+        assert info["reward_progress"] == pytest.approx(expected, abs=1e-12)
+        assert rewards["robot_0"] == rewards["robot_2"] == info["reward_total"]
+        assert info["reward_total"] == pytest.approx(
+            info["reward_progress"] + info["reward_success"] + info["reward_contact"] + info["reward_effort"], abs=1e-15)
+        total_progress += info["reward_progress"]
     assert total_progress > 7.0 * 0.3  # the object really moved > 0.3 m toward the goal
 
 
@@ -47,7 +49,7 @@ def test_success_terminates_with_bonus():
     _, rewards, terminations, truncations, infos = env.step(ZERO)
     assert all(terminations.values()) and not any(truncations.values())
     assert all(info["is_success"] for info in infos.values())
-    assert infos["robot_1"]["reward_terms"]["success"] == RewardWeights().success
+    assert infos["robot_1"]["reward_success"] == RewardWeights().success
     assert env.agents == []
 
 
@@ -61,9 +63,9 @@ def test_contact_and_effort_penalties():
     seen_contact = False
     for _ in range(40):
         _, _, _, _, infos = env.step(action)
-        terms = infos["robot_0"]["reward_terms"]
-        assert terms["effort"] == pytest.approx(-0.02 * 1.0 / 3)
-        assert terms["contact"] == pytest.approx(-0.25 * infos["robot_0"]["contacts"])
+        info = infos["robot_0"]
+        assert info["reward_effort"] == pytest.approx(-0.02 * 1.0 / 3)
+        assert info["reward_contact"] == pytest.approx(-0.25 * info["contacts"])
         seen_contact |= infos["robot_0"]["contacts"] > 0
     assert seen_contact and infos["robot_0"]["collisions"] >= 1
     assert env.snapshot().collisions == infos["robot_0"]["collisions"]
@@ -99,3 +101,21 @@ def test_snapshot_is_read_only_world_state():
     for field in dataclasses.fields(snap):
         value = getattr(snap, field.name)
         assert "pymunk" not in type(value).__module__
+
+
+def test_infos_are_flat_numbers_with_the_same_keys_at_reset_and_step():
+    # Array-based wrappers (TorchRL's PettingZooWrapper) stack every info entry: no dicts or strings.
+    env = transport_v0.parallel_env(scenario="paper_concave", action_mode="velocity")
+    _, reset_infos = env.reset(seed=0)
+    expected = {"is_success", "collisions", "contacts", *REWARD_INFO_KEYS}
+    assert REWARD_INFO_KEYS == ("reward_progress", "reward_success", "reward_contact", "reward_effort", "reward_total")
+    for info in reset_infos.values():
+        assert set(info) == expected
+        assert all(info[key] == 0.0 for key in REWARD_INFO_KEYS)
+    _, rewards, _, _, infos = env.step(dict(ZERO, robot_0=np.array([1.0, 0.0])))
+    for a, info in infos.items():
+        assert set(info) == expected
+        assert all(type(v) in (bool, int, float) for v in info.values()), info
+        assert type(info["is_success"]) is bool and type(info["contacts"]) is int
+        assert info["reward_total"] == rewards[a]
+        assert info["reward_effort"] == pytest.approx(-RewardWeights().effort / 3)

@@ -26,7 +26,8 @@ ACTION_MODES = ("torque", "velocity")
 
 @dataclasses.dataclass(frozen=True)
 class RewardWeights:
-    """Weights of the shared team reward (each term is reported in ``infos[a]["reward_terms"]``)."""
+    """Weights of the shared team reward (each signed term is reported as
+    ``infos[a]["reward_<term>"]``, see ``REWARD_INFO_KEYS``)."""
 
     progress: float = 10.0
     """Per metre the object's centroid gets closer to the goal [1/m]: potential-based shaping
@@ -46,6 +47,13 @@ class RewardWeights:
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
                 raise ValueError(f"RewardWeights.{field.name} must be finite and >= 0, got {value!r}")
 
+
+REWARD_TERMS = ("progress", "success", "contact", "effort")
+"""The team reward's terms, in the order of ``RewardWeights``'s fields; the reward is their sum."""
+
+REWARD_INFO_KEYS = tuple(f"reward_{term}" for term in (*REWARD_TERMS, "total"))
+"""The info keys of the signed reward terms and their sum (``reward_total``, the step's reward):
+``reward_progress``, ``reward_success``, ``reward_contact``, ``reward_effort``, ``reward_total``."""
 
 DEFAULT_MAX_CYCLES = 4000
 """400 s at dt = 0.1 s. A careful expert at the paper's 0.08 m/s limit, cruising at 0.8 of it
@@ -106,7 +114,9 @@ class TransportEnv(ParallelEnv, EzPickle):
     One shared team reward, the same for every agent, with weights ``RewardWeights``:
     progress (potential-based: weight x decrease of the centroid's distance to the goal),
     success bonus, minus contact (robot or object touching an obstacle or wall) and minus
-    control effort. ``infos[a]["reward_terms"]`` holds each signed term and their sum.
+    control effort. ``infos[a]`` holds each signed term as ``reward_progress``,
+    ``reward_success``, ``reward_contact``, ``reward_effort`` and their sum ``reward_total``
+    (``REWARD_INFO_KEYS``).
 
     ## Starting State
     The scenario's robot poses, the object at rest at its vertices. ``scenario="random"`` draws
@@ -120,10 +130,13 @@ class TransportEnv(ParallelEnv, EzPickle):
       ``DEFAULT_MAX_CYCLES``).
 
     ## Infos
-    ``infos[a]`` holds ``is_success`` (bool), ``collisions`` (new contacts with obstacles or
-    walls since reset, per shape pair), and after a step also ``contacts`` (shape pairs touching
-    obstacles or walls now) and ``reward_terms`` (dict: progress, success, contact, effort,
-    total). ``reset()`` gives the same keys, with zero contacts and terms.
+    Every entry is a flat number or bool (no nested dicts or strings, so TorchRL's
+    ``PettingZooWrapper`` and other array-based wrappers can stack them):
+    ``infos[a]`` holds ``is_success`` (bool), ``collisions`` (int: new contacts with obstacles
+    or walls since reset, per shape pair), ``contacts`` (int: shape pairs touching obstacles or
+    walls now) and the reward's signed terms ``reward_progress``, ``reward_success``,
+    ``reward_contact``, ``reward_effort`` and ``reward_total`` (floats, ``REWARD_INFO_KEYS``).
+    ``reset()`` gives the same keys, with the terms zero.
 
     ## Privileged access
     ``env.unwrapped.snapshot()`` returns a read-only ``Snapshot`` of world-frame robot poses and
@@ -161,6 +174,9 @@ class TransportEnv(ParallelEnv, EzPickle):
 
     ## Version History
     * v0: initial release.
+    * v0 (infos flattened): ``infos[a]["reward_terms"]`` (a nested dict) became the flat
+      ``reward_progress`` ... ``reward_total`` entries; rewards, observations and dynamics are
+      unchanged, so the version number was kept.
     """
 
     metadata = {
@@ -270,8 +286,8 @@ class TransportEnv(ParallelEnv, EzPickle):
         if self._renderer is not None:
             self._renderer.reset(self)
         observations = self._observations()
-        zero = {"progress": 0.0, "success": 0.0, "contact": 0.0, "effort": 0.0, "total": 0.0}
-        infos = {a: {"is_success": False, "reward_terms": dict(zero), "contacts": len(self.world.contact_pairs),
+        zero = dict.fromkeys(REWARD_INFO_KEYS, 0.0)
+        infos = {a: {"is_success": False, **zero, "contacts": len(self.world.contact_pairs),
                      "collisions": 0} for a in self.agents}
         return observations, infos
 
@@ -297,20 +313,21 @@ class TransportEnv(ParallelEnv, EzPickle):
         success = distance <= self.scenario.goal_tolerance
         w = self.reward_weights
         terms = {
-            "progress": w.progress * (self._distance - distance),
-            "success": w.success if success else 0.0,
-            "contact": -w.contact * len(world.contact_pairs),
-            "effort": -w.effort * float((command * command).sum()) / 3.0,
+            "reward_progress": w.progress * (self._distance - distance),
+            "reward_success": w.success if success else 0.0,
+            "reward_contact": -w.contact * len(world.contact_pairs),
+            "reward_effort": -w.effort * float((command * command).sum()) / 3.0,
         }
-        terms["total"] = terms["progress"] + terms["success"] + terms["contact"] + terms["effort"]
+        terms["reward_total"] = (terms["reward_progress"] + terms["reward_success"] + terms["reward_contact"]
+                                 + terms["reward_effort"])
         self._distance = distance
         truncated = self._steps >= self.max_cycles and not success
         observations = self._observations()
         agents = self.agents
-        rewards = {a: terms["total"] for a in agents}
+        rewards = {a: terms["reward_total"] for a in agents}
         terminations = {a: bool(success) for a in agents}
         truncations = {a: bool(truncated) for a in agents}
-        infos = {a: {"is_success": bool(success), "reward_terms": dict(terms),
+        infos = {a: {"is_success": bool(success), **terms,
                      "contacts": len(world.contact_pairs), "collisions": world.collision_count}
                  for a in agents}
         if self.render_mode is not None:
