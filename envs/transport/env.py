@@ -48,8 +48,9 @@ class RewardWeights:
                 raise ValueError(f"RewardWeights.{field.name} must be finite and >= 0, got {value!r}")
 
 
-REWARD_TERMS = ("progress", "success", "contact", "effort")
-"""The team reward's terms, in the order of ``RewardWeights``'s fields; the reward is their sum."""
+REWARD_TERMS = tuple(field.name for field in dataclasses.fields(RewardWeights))
+"""The team reward's terms (``RewardWeights``'s fields: progress, success, contact, effort); the
+reward is the sum of their signed values."""
 
 REWARD_INFO_KEYS = tuple(f"reward_{term}" for term in (*REWARD_TERMS, "total"))
 """The info keys of the signed reward terms and their sum (``reward_total``, the step's reward):
