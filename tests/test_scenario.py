@@ -597,3 +597,46 @@ def test_a_scenario_is_revalidated_for_the_given_radius():
     assert load_scenario(scenario, robot_radius=R) == scenario
     with pytest.raises(ValueError, match=r"robots\[0\] and robots\[1\] overlap"):
         load_scenario(scenario, robot_radius=0.3)
+
+
+# --------------------------------------------------------------------------------------------
+# Scenario input: numpy arrays in dicts, YAML 1.2 scientific notation
+
+
+def test_numpy_arrays_and_scalars_load_like_lists():
+    data = copy.deepcopy(BASE)
+    data["arena"] = np.array(data["arena"])
+    data["object"]["vertices"] = np.array(data["object"]["vertices"], dtype=np.float32)
+    data["object"]["mass"] = np.float64(3.0)
+    data["robots"] = np.array(data["robots"])
+    data["obstacles"][0]["center"] = np.array([5.0, 5.0])
+    data["obstacles"][0]["radius"] = np.float64(0.3)
+    data["obstacles"][1]["vertices"] = np.array(data["obstacles"][1]["vertices"])
+    data["goal"] = np.array([3, 4], dtype=np.int64)
+    assert load(data) == load(BASE)
+    assert all(type(v) is float for v in load(data).goal + load(data).robots[2])
+
+
+def test_numpy_inputs_get_the_same_errors():
+    with pytest.raises(ValueError, match=r"robots must be a list of exactly 3 poses"):
+        load(edited(robots=np.zeros((2, 3))))
+    with pytest.raises(ValueError, match=r"goal must be a list of 2 numbers"):
+        load(edited(goal=np.array(3.0)))  # a 0-d array is a number, not a list
+    with pytest.raises(ValueError, match=r"object\.mass must be a number"):
+        load(edited(**{"object.mass": np.bool_(True)}))
+
+
+def test_yaml_scientific_notation_is_a_number(tmp_path):
+    text = yaml.safe_dump(edited(**{"object.mass": "MASS", "goal_tolerance": "TOL"}))
+    path = tmp_path / "sci.yaml"
+    path.write_text(text.replace("MASS", "1e3").replace("TOL", "5E-2"))
+    assert yaml.safe_load(path.read_text())["object"]["mass"] == "1e3"  # PyYAML's YAML 1.1 reading
+    scenario = load(str(path))
+    assert scenario.object_mass == 1000.0 and scenario.goal_tolerance == 0.05
+
+
+def test_yaml_non_numeric_string_keeps_its_error(tmp_path):
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(edited(**{"object.mass": "1e"})))
+    with pytest.raises(ValueError, match=r"object\.mass must be a number, got '1e'"):
+        load(str(path))

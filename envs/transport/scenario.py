@@ -4,7 +4,9 @@ The random generator (``scenario="random"``) lives in ``envs.transport.generator
 ``Scenario`` from typed parts and validates it here, through ``load_scenario``.
 
 Schema (YAML file, dict, or built-in name), units in metres and radians, origin at the arena's
-lower-left corner, walls on the arena border::
+lower-left corner, walls on the arena border. In a dict, any list may be a numpy array and any
+number a numpy scalar; a YAML file is read with YAML 1.2 floats (``mass: 1e3`` is a number,
+``envs.files.load_yaml``)::
 
     arena: [6.0, 6.0]            # width, height [m]
     object:
@@ -64,10 +66,12 @@ import numbers
 import os
 from typing import Any, Optional, Union
 
+import numpy as np
 import shapely.affinity
 import yaml
 from shapely.geometry import Point, Polygon
 
+from envs.files import load_yaml
 from envs.transport import geometry
 
 DEFAULT_FRICTION = 0.4
@@ -248,7 +252,7 @@ def load_scenario(spec, *, robot_radius: float) -> Scenario:
 
 def _parse_yaml(text: str, where: str) -> Any:
     try:
-        return yaml.safe_load(text)
+        return load_yaml(text)
     except yaml.YAMLError as error:
         raise ValueError(f"{where} is not valid YAML: {error}") from error
 
@@ -261,7 +265,14 @@ def require_robot_radius(robot_radius: float) -> float:
 
 
 def _is_number(value: Any) -> bool:
-    return isinstance(value, numbers.Real) and not isinstance(value, bool)
+    """A real number: Python's or numpy's (``np.float32(1.0)``, ``np.int64(2)``), not a bool."""
+    return isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_))
+
+
+def _is_sequence(value: Any) -> bool:
+    """A list, a tuple or a numpy array of at least one dimension (what the schema's lists may
+    be when a scenario dict is built in code)."""
+    return isinstance(value, (list, tuple)) or (isinstance(value, np.ndarray) and value.ndim >= 1)
 
 
 def _number(value: Any, field: str, *, minimum: Optional[float] = None,
@@ -278,14 +289,14 @@ def _number(value: Any, field: str, *, minimum: Optional[float] = None,
 
 
 def _vector(value: Any, field: str, length: int, what: str) -> tuple[float, ...]:
-    if not isinstance(value, (list, tuple)) or len(value) != length:
+    if not _is_sequence(value) or len(value) != length:
         raise ValueError(f"{field} must be a list of {length} numbers ({what}), got {value!r}")
     return tuple(_number(v, f"{field}[{i}]") for i, v in enumerate(value))
 
 
 def _polygon(value: Any, field: str) -> tuple[tuple[float, float], ...]:
     """A validated simple polygon, counter-clockwise."""
-    if not isinstance(value, (list, tuple)):
+    if not _is_sequence(value):
         raise ValueError(f"{field} must be a list of [x, y] vertices, got {value!r}")
     points = [_vector(v, f"{field}[{i}]", 2, "x, y [m]") for i, v in enumerate(value)]
     problem = geometry.polygon_problem(points)
@@ -349,7 +360,7 @@ def _scenario_from_dict(data: Any, robot_radius: float, *, default_name: str) ->
     obstacles = data.get("obstacles")
     if obstacles is None:
         obstacles = ()
-    elif not isinstance(obstacles, (list, tuple)):
+    elif not _is_sequence(obstacles):
         raise ValueError(f"obstacles must be a list, got {obstacles!r}")
     return _validated(
         robot_radius, name=data.get("name", default_name), arena=data["arena"],
@@ -437,7 +448,7 @@ def _checked_obstacle(obstacle: Any, field: str) -> Obstacle:
 
 def _parse_obstacles(value: Any, arena, object_shape: Polygon) -> tuple[Obstacle, ...]:
     """The obstacles, each checked, inside the arena and clear of the object."""
-    if not isinstance(value, (list, tuple)):
+    if not _is_sequence(value):
         raise ValueError(f"obstacles must be a list, got {value!r}")
     obstacles = tuple(_checked_obstacle(o, f"obstacles[{i}]") for i, o in enumerate(value))
     for i, obstacle in enumerate(obstacles):
@@ -458,8 +469,8 @@ def _parse_obstacles(value: Any, arena, object_shape: Polygon) -> tuple[Obstacle
 def _parse_robots(value: Any, R: float, arena, object_shape: Polygon, obstacles,
                   obstacle_shapes) -> tuple[tuple[float, float, float], ...]:
     """Exactly N_ROBOTS poses whose discs of radius R are inside the arena and overlap nothing."""
-    if not isinstance(value, (list, tuple)) or len(value) != N_ROBOTS:
-        count = len(value) if isinstance(value, (list, tuple)) else "not a list"
+    if not _is_sequence(value) or len(value) != N_ROBOTS:
+        count = len(value) if _is_sequence(value) else "not a list"
         raise ValueError(f"robots must be a list of exactly {N_ROBOTS} poses [x, y, theta], got "
                          f"{count}")
     robots = tuple(_vector(r, f"robots[{i}]", 3, "x [m], y [m], theta [rad]")
@@ -511,7 +522,7 @@ def _parse_goal(value: Any, arena, object_shape: Polygon, centroid, obstacles,
 def _corridor(value: Any, arena, centroid, goal) -> tuple[tuple[float, float], ...]:
     if value is None:
         return ()
-    if not isinstance(value, (list, tuple)) or len(value) < 2:
+    if not _is_sequence(value) or len(value) < 2:
         raise ValueError(f"corridor must be a list of at least 2 [x, y] points, got {value!r}")
     points = tuple(_vector(p, f"corridor[{i}]", 2, "x, y [m]") for i, p in enumerate(value))
     for i, (x, y) in enumerate(points):
