@@ -1,34 +1,108 @@
 """Trained SB3 models behind the one policy interface (``controllers.policy.Policy``), so that
-``experiments.evaluate`` scores them with the same loop, seeds and metrics as the expert."""
+``experiments.evaluate`` scores them with the same loop, seeds and metrics as the expert.
+
+A model written by ``baselines.train`` has a ``config.yml`` beside it (``find_config``) that
+says its algorithm, task, wrapper and action mode. Any other SB3 zip (``PPO(...).save(...)``)
+of one of ``SB3_ALGOS`` is loaded too: its algorithm from the zip's own metadata
+(``zip_algo``) or as the caller names it, and its task, wrapper and action mode as the caller
+says (``ModelSpec``; defaults transport, central, torque), checked against the model's
+observation and action spaces."""
 
 from __future__ import annotations
 
+import dataclasses
+import json
 import pathlib
+import zipfile
 
 import numpy as np
 
-from .train import ALGOS, ConfigError, TrainConfig, read_config, sb3_class
+from envs.transport.env import ACTION_MODES
+
+from .tasks import TASKS
+from .train import ALGOS, SB3_ALGOS, WRAPPERS, ConfigError, TrainConfig, read_config, sb3_class
+
+LOADABLE_ALGOS = tuple(dict.fromkeys(ALGOS + SB3_ALGOS))
+"""Every algorithm name a model may be loaded as: the trained ones and SB3's."""
 
 
 def find_config(model_path: pathlib.Path) -> TrainConfig:
     """The ``TrainConfig`` of a saved model: ``config.yml`` next to it, or one folder up (for
     ``checkpoints/``)."""
+    config = config_beside(model_path)
+    if config is None:
+        raise ConfigError(f"no config.yml next to {str(model_path)!r} (or one folder up): "
+                          "models are loaded from the folders baselines.train writes")
+    return config
+
+
+def config_beside(model_path: pathlib.Path) -> TrainConfig | None:
+    """``find_config``'s ``TrainConfig``, or None where neither folder has a config.yml."""
     model_path = pathlib.Path(model_path)
     for folder in (model_path.parent, model_path.parent.parent):
         if (folder / "config.yml").is_file():
             return read_config(folder)
-    raise ConfigError(f"no config.yml next to {str(model_path)!r} (or one folder up): "
-                      "models are loaded from the folders baselines.train writes")
+    return None
+
+
+def zip_algo(model_path: pathlib.Path) -> str:
+    """The ``SB3_ALGOS`` name of the SB3 zip at ``model_path``, from its ``data`` metadata: the
+    policy class's module tells SAC and TD3/DDPG from the actor-critic ones; PPO's clipping
+    (``clip_range``) tells it from A2C, and DDPG is a TD3 with ``policy_delay`` 1 and no target
+    noise clip. ``ConfigError`` when the file is not an SB3 zip or the algorithm is none of these."""
+    try:
+        with zipfile.ZipFile(model_path) as archive:
+            data = json.loads(archive.read("data"))
+        module = data["policy_class"]["__module__"]
+    except (OSError, KeyError, TypeError, ValueError, zipfile.BadZipFile):
+        raise ConfigError(f"{str(model_path)!r} is not a Stable-Baselines3 model zip (no readable 'data' "
+                          "with a policy_class)") from None
+    if module == "stable_baselines3.sac.policies":
+        return "sac"
+    if module == "stable_baselines3.td3.policies":
+        return "ddpg" if data.get("policy_delay") == 1 and data.get("target_noise_clip") == 0.0 else "td3"
+    if module == "stable_baselines3.common.policies":
+        return "ppo" if "clip_range" in data else "a2c"
+    raise ConfigError(f"{str(model_path)!r}: cannot tell its algorithm from policy class module {module!r}; "
+                      f"name it with --policy (one of {', '.join(SB3_ALGOS)})")
+
+
+@dataclasses.dataclass(frozen=True)
+class ModelSpec:
+    """How to evaluate a model that has no ``config.yml`` (``experiments.evaluate``'s
+    ``--policy``, ``--task``, ``--wrapper`` and ``--action-mode``)."""
+
+    algo: str
+    """Its algorithm, one of ``LOADABLE_ALGOS`` (bc and bc_ppo load as PPO)."""
+    task: str = "transport"
+    """The task it was trained on, one of ``baselines.tasks.TASKS``."""
+    wrapper: str = "central"
+    """``central`` (one (3 D,) observation, (6,) action) or ``shared`` (one (D,) row, (2,) action per robot)."""
+    action_mode: str = "torque"
+    """The env's action mode it was trained in, one of ``ACTION_MODES``."""
+
+    def __post_init__(self) -> None:
+        for field, value, choices in (("algo", self.algo, LOADABLE_ALGOS), ("task", self.task, TASKS),
+                                      ("wrapper", self.wrapper, WRAPPERS), ("action_mode", self.action_mode, ACTION_MODES)):
+            if value not in choices:
+                raise ValueError(f"ModelSpec.{field} must be one of {', '.join(choices)}, got {value!r}")
 
 
 class LearnedPolicy:
     """A model trained by ``baselines.train``, acting on the base env's (3, D) observations.
 
     Args:
-        model_path: ``final_model.zip``, ``best_model.zip`` or a checkpoint in a training folder.
+        model_path: ``final_model.zip``, ``best_model.zip`` or a checkpoint in a training folder,
+            or any SB3 zip of one of ``SB3_ALGOS`` (with no config.yml beside it).
         env: the ``transport_v0`` env it will act in (the ``track`` task reads its snapshot to
-            run the planner, as during training).
-        algo: if given, must match the model's algorithm (the evaluation's ``--policy``).
+            run the planner, as during training); its action mode must be the model's.
+        algo: if given, must match the model's algorithm (the evaluation's ``--policy``; for a
+            plain zip, the one ``zip_algo`` reads, up to the SB3 class: bc loads a PPO zip).
+        task, wrapper: if given, must match the config.yml; for a plain zip, what it was trained
+            on (default transport, central).
+
+    A mismatch with config.yml, or observation/action spaces that do not fit the env for the
+    task and wrapper, is a ``ConfigError`` naming what was expected.
 
     ``predict`` builds the observation the model was trained on (the three rows concatenated
     for the centralized wrapper; one row per robot for the shared one; for ``track``, each row
@@ -36,10 +110,23 @@ class LearnedPolicy:
     per-step errors are in ``transport_errors`` and ``reference_errors``, as for the expert.
     """
 
-    def __init__(self, model_path: pathlib.Path, env, algo: str | None = None):
-        self.config = cfg = find_config(model_path)
-        if algo is not None and algo != cfg.algo:
-            raise ConfigError(f"{model_path} is a {cfg.algo} model, not {algo}")
+    def __init__(self, model_path: pathlib.Path, env, algo: str | None = None, task: str | None = None,
+                 wrapper: str | None = None):
+        cfg = config_beside(model_path)
+        if cfg is not None:
+            if algo is not None and algo != cfg.algo:
+                raise ConfigError(f"{model_path} is a {cfg.algo} model, not {algo}")
+            for flag, given, saved in (("--task", task, cfg.task), ("--wrapper", wrapper, cfg.wrapper)):
+                if given is not None and given != saved:
+                    raise ConfigError(f"{model_path} was trained with {flag} {saved} (its config.yml), not {given}")
+        else:
+            found = zip_algo(model_path)
+            if algo is not None and sb3_class(algo) is not sb3_class(found) \
+                    and {algo, found} != {"td3", "ddpg"}:  # a DDPG zip is a TD3 one with other settings
+                raise ConfigError(f"{model_path} is a {found} model, not {algo}")
+            cfg = ModelSpec(algo or found, task or "transport", wrapper or "central", env.unwrapped.action_mode)
+        self.config = cfg
+        """The model's ``TrainConfig`` (its config.yml) or, for a plain SB3 zip, its ``ModelSpec``."""
         base = env.unwrapped
         if base.action_mode != cfg.action_mode:
             raise ConfigError(f"{model_path} was trained in {cfg.action_mode} mode; evaluate it with "
@@ -53,10 +140,14 @@ class LearnedPolicy:
 
             self.generator = ReferenceGenerator(env)
             width += len(REFERENCE_FIELDS)
-        expected = 3 * width if cfg.wrapper == "central" else width
-        if self.model.observation_space.shape != (expected,):
-            raise ConfigError(f"{model_path}: observation size {self.model.observation_space.shape} does not fit "
-                              f"this env ({expected} for {cfg.task}/{cfg.wrapper})")
+        central = cfg.wrapper == "central"
+        expected = {"observation": (3 * width,) if central else (width,), "action": (6,) if central else (2,)}
+        for space, shape in expected.items():
+            got = getattr(self.model, f"{space}_space").shape
+            if got != shape:
+                raise ConfigError(f"{model_path}: {space} shape {got} does not fit this env: --task {cfg.task} "
+                                  f"--wrapper {cfg.wrapper} expects {shape} (observation {3 * width} for central, "
+                                  f"{width} for shared; action 6 for central, 2 for shared)")
 
     @property
     def transport_errors(self):
@@ -88,4 +179,5 @@ class LearnedPolicy:
         return np.clip(action, -1.0, 1.0).astype(np.float32), state
 
 
-__all__ = ["ALGOS", "LearnedPolicy", "find_config"]
+__all__ = ["ALGOS", "LOADABLE_ALGOS", "LearnedPolicy", "ModelSpec", "SB3_ALGOS", "config_beside", "find_config",
+           "zip_algo"]

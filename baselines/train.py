@@ -59,11 +59,14 @@ import yaml
 
 from envs.files import atomic_save, atomic_write, read_yaml, write_json
 from envs.transport.env import ACTION_MODES
-from envs.transport.scenario import BUILTIN_NAMES
+from envs.transport.scenario_spec import ScenarioSpecError, resolve_scenario
 
 from .tasks import TASKS
 
 ALGOS = ("ppo", "sac", "td3", "bc", "bc_ppo")
+"""The algorithms ``baselines.train`` trains."""
+SB3_ALGOS = ("ppo", "a2c", "sac", "td3", "ddpg")
+"""SB3's algorithms whose saved zips ``baselines.policies.LearnedPolicy`` loads (``sb3_class``)."""
 WRAPPERS = ("central", "shared")
 OFF_POLICY = ("sac", "td3")
 HYPERPARAMS_DIR = pathlib.Path(__file__).resolve().parent / "hyperparams"
@@ -79,10 +82,11 @@ class ConfigError(ValueError):
 
 
 def sb3_class(algo: str):
-    """The SB3 algorithm class that holds a model of ``algo`` (bc and bc_ppo are PPO models)."""
-    from stable_baselines3 import PPO, SAC, TD3
+    """The SB3 algorithm class that holds a model of ``algo``: one of ``ALGOS`` (bc and bc_ppo
+    are PPO models) or of ``SB3_ALGOS`` (a2c and ddpg are loaded and evaluated, not trained here)."""
+    from stable_baselines3 import A2C, DDPG, PPO, SAC, TD3
 
-    return {"ppo": PPO, "bc": PPO, "bc_ppo": PPO, "sac": SAC, "td3": TD3}[algo]
+    return {"ppo": PPO, "bc": PPO, "bc_ppo": PPO, "sac": SAC, "td3": TD3, "a2c": A2C, "ddpg": DDPG}[algo]
 
 
 def load_hyperparams(algo: str, task: str, wrapper: str, path: os.PathLike | None = None) -> dict:
@@ -166,8 +170,10 @@ class TrainConfig:
             raise ConfigError(f"--timesteps must be an integer >= 1, got {self.timesteps!r}")
         if isinstance(self.seed, bool) or not (isinstance(self.seed, int) and 0 <= self.seed < SEED_STRIDE):
             raise ConfigError(f"--seed must be an integer in [0, {SEED_STRIDE}), got {self.seed!r}")
-        if self.scenario not in BUILTIN_NAMES and not pathlib.Path(self.scenario).is_file():
-            raise ConfigError(f"--scenario {self.scenario!r} is neither a built-in ({', '.join(BUILTIN_NAMES)}) nor a file")
+        try:
+            resolve_scenario(self.scenario)
+        except ScenarioSpecError as exc:
+            raise ConfigError(f"--scenario {exc}") from None
         if self.demos is not None and self.algo not in ("bc", "bc_ppo"):
             raise ConfigError(f"--demos is for bc and bc_ppo, not {self.algo}")
 

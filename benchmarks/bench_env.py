@@ -20,6 +20,7 @@ import numpy as np
 
 from envs import transport_v0
 from envs.transport.env import ACTION_MODES
+from envs.transport.scenario_spec import ScenarioSpecError, resolve_scenario
 from envs.transport.world import World
 
 
@@ -59,20 +60,24 @@ def time_raw(scenario: str, steps: int, seed: int) -> float:
 
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--scenario", default="paper_concave")
+    parser.add_argument("--scenario", default="paper_concave", help="built-in name or scenario YAML path")
     parser.add_argument("--steps", type=int, default=20000)
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args(argv)
     if args.steps < 1 or args.repeats < 1:
         parser.error("--steps and --repeats must be >= 1")
+    try:
+        scenario = resolve_scenario(args.scenario).spec
+    except ScenarioSpecError as exc:
+        parser.error(f"--scenario {exc}")
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
     best = dict.fromkeys((*ACTION_MODES, "raw"), 0.0)
     for _ in range(args.repeats):
-        best["raw"] = max(best["raw"], time_raw(args.scenario, args.steps, args.seed))
+        best["raw"] = max(best["raw"], time_raw(scenario, args.steps, args.seed))
         for mode in ACTION_MODES:
-            best[mode] = max(best[mode], time_env(args.scenario, mode, args.steps, args.seed))
+            best[mode] = max(best[mode], time_env(scenario, mode, args.steps, args.seed))
     print(f"scenario {args.scenario}, {args.steps} steps x best of {args.repeats}, one core")
     print(f"raw pymunk loop        {best['raw']:9.0f} control periods/s (10 substeps each)")
     for mode in ACTION_MODES:

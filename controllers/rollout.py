@@ -99,6 +99,24 @@ class FrameRecorder(RolloutObserver):
         return False
 
 
+class StepLimit(RolloutObserver):
+    """Ends the episode after ``max_steps`` steps (an early stop: the env's ``max_cycles``, and so
+    its observations' ``time_fraction``, stay as they are)."""
+
+    def __init__(self, max_steps: int):
+        if isinstance(max_steps, bool) or not (isinstance(max_steps, int) and max_steps >= 1):
+            raise ValueError(f"StepLimit.max_steps must be an integer >= 1, got {max_steps!r}")
+        self.max_steps = max_steps
+        self._steps = 0
+
+    def on_reset(self, env, observation):
+        self._steps = 0
+
+    def on_step(self, env, actions, rewards, infos):
+        self._steps += 1
+        return self._steps >= self.max_steps
+
+
 class PoseRecorder(RolloutObserver):
     """The robots' and the object's poses from the reset on, one row per snapshot: ``robot_poses``
     (T, 3, 3) and ``object_pose`` (T, 3) lists of (x [m], y [m], theta [rad]) arrays."""

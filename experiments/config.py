@@ -19,6 +19,7 @@ from baselines.train import ConfigError as TrainConfigError
 from envs.files import read_yaml
 from envs.transport.env import ACTION_MODES
 from envs.transport.scenario import BUILTIN_NAMES
+from envs.transport.scenario_spec import ScenarioSpecError, resolve_scenario
 
 from .evaluate import FIXED_POLICIES
 
@@ -123,35 +124,14 @@ class Scenario:
     @classmethod
     def from_entry(cls, entry, base: pathlib.Path, evaluation: Evaluation) -> Scenario:
         """From a ``scenarios`` list entry: a name or path, or ``{name, seeds: [start, stop]}``
-        (stop excluded; without seeds, ``evaluation.seeds``). Paths are relative to ``base``;
-        a scenario file must load."""
-        if isinstance(entry, dict):
-            if set(entry) - SCENARIO_KEYS or "name" not in entry:
-                raise ConfigError(f"a mapping needs 'name' and may have 'seeds', got {entry!r}", "")
-            spec, seed_range = entry["name"], entry.get("seeds")
-        else:
-            spec, seed_range = entry, None
-        if not isinstance(spec, str):
-            raise ConfigError(f"must be a scenario name or path, got {spec!r}", "")
-        label = spec
-        if spec not in BUILTIN_NAMES:
-            file = _path(spec, base)
-            if not file.is_file():
-                raise ConfigError(f"{spec!r} is neither a built-in ({', '.join(BUILTIN_NAMES)}) nor a file", "")
-            from envs.transport.scenario import load_scenario
-
-            try:
-                load_scenario(str(file))
-            except ValueError as exc:
-                raise ConfigError(f"invalid scenario {spec!r}: {str(exc).splitlines()[0]}", "") from None
-            spec, label = str(file), file.stem
-        if seed_range is None:
-            return cls(spec, label, evaluation.seeds)
-        if not (isinstance(seed_range, list) and len(seed_range) == 2):
-            raise ConfigError(f"must be [start, stop], got {seed_range!r}", "seeds")
-        start = _int(seed_range[0], "seeds", 0, SEED_STRIDE * SEED_STRIDE)
-        stop = _int(seed_range[1], "seeds", start + 1, SEED_STRIDE * SEED_STRIDE)
-        return cls(spec, label, tuple(range(start, stop)))
+        (stop excluded; without seeds, ``evaluation.seeds``), resolved by
+        ``envs.transport.scenario_spec.resolve_scenario``. Paths are relative to ``base``; a
+        scenario file must load."""
+        try:
+            resolved = resolve_scenario(entry, base=base)
+        except ScenarioSpecError as exc:
+            raise ConfigError(exc.detail, exc.field) from None
+        return cls(resolved.spec, resolved.label, resolved.seeds if resolved.seeds is not None else evaluation.seeds)
 
 
 @dataclasses.dataclass(frozen=True)

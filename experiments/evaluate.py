@@ -4,6 +4,8 @@
         --out results.json [--render run.gif] [--action-mode torque]
     python -m experiments.evaluate --policy ppo --model DIR/final_model.zip --scenario paper_convex \\
         --episodes 20 --seed 0 --out r.json
+    python -m experiments.evaluate --model my_sb3_model.zip [--task transport] [--wrapper central] \\
+        [--action-mode torque] [--max-steps 500] --out r.json
 
 Episode i is reset with seed ``--seed + i`` (with ``--scenario random`` that draws scenario i).
 Every policy goes through the project's one episode loop (``controllers.rollout``) and answers
@@ -29,10 +31,26 @@ The JSON written to ``--out`` (all times in seconds, lengths in metres):
   path or null) and ``task`` (a learned model's training task, ``transport`` or ``track``;
   null for expert and random).
 
-Learned policies (``ppo``, ``sac``, ``td3``, ``bc``, ``bc_ppo``) need ``--model``, a model
-written by ``baselines.train`` (its folder's config.yml says the wrapper, task and action mode;
-a mismatched ``--policy`` or ``--action-mode`` is an error). A ``track`` model runs the paper's
-planner for its references, and its tracking figures are filled like the expert's.
+Learned policies (``ppo``, ``a2c``, ``sac``, ``td3``, ``ddpg``, ``bc``, ``bc_ppo``) need
+``--model``, a .zip (``baselines.policies.LearnedPolicy``):
+
+* written by ``baselines.train``: its folder's config.yml says the algorithm, task, wrapper and
+  action mode; a ``--policy``, ``--task``, ``--wrapper`` or ``--action-mode`` that contradicts
+  it is an error;
+* any other SB3 zip (``PPO(...).save("my_ppo.zip")``): its algorithm from the zip's metadata
+  (or ``--policy``), and ``--task`` (default ``transport``), ``--wrapper`` (default ``central``,
+  the ``transport/CentralTransport-v0`` id; ``shared``: one robot's row per call) and
+  ``--action-mode`` (default ``torque``) say what it was trained on. A model whose observation
+  or action shape does not fit them is an error naming the shapes expected.
+
+Without ``--policy``, ``--model``'s own algorithm is used (``python -m experiments.evaluate
+--model my_ppo.zip --out r.json``). A ``track`` model runs the paper's planner for its
+references, and its tracking figures are filled like the expert's. ``--max-steps N`` ends each
+episode after N control steps (an early stop; the env's ``max_cycles``, which the observation's
+``time_fraction`` counts against, stays 4000).
+
+``--scenario`` is resolved by ``envs.transport.scenario_spec.resolve_scenario`` (a built-in
+name or a YAML path; the shared resolver of every command).
 
 Bad arguments (unknown policy, missing file, invalid scenario, negative seed, a ``--render``
 path that is not a .gif, ``--model`` for a policy that takes none) print one line and exit 2,
@@ -48,17 +66,20 @@ import sys
 
 import numpy as np
 
-from controllers.rollout import FrameRecorder, PoseRecorder, rollout
-from baselines.train import ALGOS
+from controllers.rollout import FrameRecorder, PoseRecorder, StepLimit, rollout
+from baselines.policies import LOADABLE_ALGOS
+from baselines.tasks import TASKS
+from baselines.train import WRAPPERS
 from envs import transport_v0
 from envs.files import progress_bar
 from envs.transport.env import ACTION_MODES
-from envs.transport.scenario import BUILTIN_NAMES as BUILTIN_SCENARIOS
+from envs.transport.scenario_spec import ScenarioSpecError, resolve_scenario
 
 FIXED_POLICIES = ("expert", "random")
 """Policies that do not learn (no model, no task): the paper's expert and uniform random actions."""
-LEARNED_POLICIES = ALGOS
-"""Policies that load a ``--model`` trained by ``baselines.train`` (``baselines.policies``): its ``ALGOS``."""
+LEARNED_POLICIES = LOADABLE_ALGOS
+"""Policies that load a ``--model`` (``baselines.policies.LearnedPolicy``): ``baselines.train``'s
+``ALGOS`` and SB3's algorithms (``SB3_ALGOS``: ppo, a2c, sac, td3, ddpg)."""
 POLICIES = (*FIXED_POLICIES, *LEARNED_POLICIES)
 
 
@@ -71,8 +92,11 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(message)
 
 
-def make_policy(name: str, env, seed: int, model: pathlib.Path | None):
-    """The policy called ``name`` for ``env`` (see ``POLICIES``)."""
+def make_policy(name: str | None, env, seed: int, model: pathlib.Path | None, task: str | None = None,
+                wrapper: str | None = None):
+    """The policy called ``name`` for ``env`` (see ``POLICIES``). A learned one loads ``model``
+    (``name`` None: the algorithm its config.yml or zip says), checked against ``task`` and
+    ``wrapper`` (``baselines.policies.LearnedPolicy``)."""
     if name == "expert":
         from controllers.expert import ExpertPolicy
 
@@ -81,19 +105,19 @@ def make_policy(name: str, env, seed: int, model: pathlib.Path | None):
         from controllers.policy import RandomPolicy
 
         return RandomPolicy(np.random.default_rng(seed))  # reseeded per episode by run_episode
-    if name in LEARNED_POLICIES:
+    if name in LEARNED_POLICIES or (name is None and model is not None):
         from baselines.policies import LearnedPolicy
         from baselines.train import ConfigError
 
         try:
-            return LearnedPolicy(model, env, algo=name)
+            return LearnedPolicy(model, env, algo=name, task=task, wrapper=wrapper)
         except (ConfigError, ValueError, OSError) as exc:
             raise UsageError(f"--model {str(model)!r}: {exc}") from None
     raise UsageError(f"unknown policy {name!r}; choose one of {', '.join(POLICIES)}")
 
 
 def run_episode(env, policy, seed: int, frames: list | None = None, frame_every: int = 10,
-                trajectory: dict | None = None) -> dict:
+                trajectory: dict | None = None, max_steps: int | None = None) -> dict:
     """One episode reset with ``seed`` (``controllers.rollout.rollout``: a policy with its own
     generator is reseeded with ``seed`` too, so each episode is reproducible on its own); returns
     its metrics (see the module docstring). With ``frames``, every ``frame_every``-th rendered
@@ -102,8 +126,9 @@ def run_episode(env, policy, seed: int, frames: list | None = None, frame_every:
     reset on, ``goal`` (2,), ``goal_tolerance``, ``arena`` (2,), ``object_vertices`` (N, 2) at
     the reset, and ``tracking_errors`` (K, 3) [m] (the policy's ``reference_errors``: per step
     with a planner reference, approach and transport, the robots' position errors to it, 0.1 s
-    apart while the reference runs; (0, 3) for policies with none)."""
-    observers = []
+    apart while the reference runs; (0, 3) for policies with none). With ``max_steps``, the
+    episode ends after that many steps (``controllers.rollout.StepLimit``)."""
+    observers = [] if max_steps is None else [StepLimit(max_steps)]
     if frames is not None:
         observers.append(FrameRecorder(frames, frame_every))
     if trajectory is not None:
@@ -160,34 +185,48 @@ def summarise(per_episode: list[dict]) -> dict:
     }
 
 
-def evaluate(policy_name: str, scenario: str, episodes: int, seed: int, action_mode: str = "torque",
+def evaluate(policy_name: str | None, scenario: str, episodes: int, seed: int, action_mode: str | None = "torque",
              render: pathlib.Path | None = None, model: pathlib.Path | None = None, progress: bool = True,
-             trajectory: dict | None = None) -> dict:
+             trajectory: dict | None = None, task: str | None = None, wrapper: str | None = None,
+             max_steps: int | None = None) -> dict:
     """Run ``episodes`` episodes and return the results dict (see the module docstring). With
-    ``trajectory`` (a dict), the first episode's trajectory is recorded into it (``run_episode``)."""
-    if policy_name not in POLICIES:
+    ``trajectory`` (a dict), the first episode's trajectory is recorded into it (``run_episode``).
+    ``policy_name`` None (with ``model``): the model's own algorithm. ``action_mode`` None: the
+    model's config.yml's, else torque. ``task``/``wrapper``: a learned model's (see
+    ``make_policy``). ``max_steps``: end each episode after that many steps (default: at the env's end)."""
+    if policy_name is None and model is None:
+        raise UsageError("the following arguments are required: --policy (or --model, whose algorithm it reads)")
+    if policy_name is not None and policy_name not in POLICIES:
         raise UsageError(f"unknown policy {policy_name!r}; choose one of {', '.join(POLICIES)}")
     if seed < 0:
         raise UsageError(f"--seed must be >= 0, got {seed}")
-    if model is not None and policy_name not in LEARNED_POLICIES:
+    if model is not None and policy_name is not None and policy_name not in LEARNED_POLICIES:
         raise UsageError(f"--model is for learned policies; policy {policy_name!r} takes none")
     if model is None and policy_name in LEARNED_POLICIES:
-        raise UsageError(f"--policy {policy_name} needs --model (a .zip written by baselines.train)")
+        raise UsageError(f"--policy {policy_name} needs --model (a .zip written by baselines.train, or any SB3 zip)")
+    if model is None and (task is not None or wrapper is not None):
+        raise UsageError(f"--task and --wrapper are for learned models (--model); policy {policy_name!r} takes none")
+    if max_steps is not None and max_steps < 1:
+        raise UsageError(f"--max-steps must be >= 1, got {max_steps}")
     if render is not None and render.suffix.lower() != ".gif":
         raise UsageError(f"--render must be a .gif path, got {str(render)!r}")
-    if scenario not in BUILTIN_SCENARIOS and not pathlib.Path(scenario).is_file():
-        raise UsageError(f"scenario {scenario!r} is neither a built-in ({', '.join(BUILTIN_SCENARIOS)}) nor a file")
     try:
-        env = transport_v0.parallel_env(scenario=scenario, action_mode=action_mode,
-                                        render_mode="rgb_array" if render else None)
-    except ValueError as exc:
-        raise UsageError(f"invalid scenario {scenario!r}: {str(exc).splitlines()[0]}") from None
-    policy = make_policy(policy_name, env, seed, model)
+        spec = resolve_scenario(scenario)
+    except ScenarioSpecError as exc:
+        raise UsageError(f"scenario {exc}") from None
+    if action_mode is None:
+        action_mode = _model_action_mode(model)
+    env = transport_v0.parallel_env(scenario=spec.spec, action_mode=action_mode,
+                                    render_mode="rgb_array" if render else None)
+    policy = make_policy(policy_name, env, seed, model, task, wrapper)
+    if policy_name is None:
+        policy_name = policy.config.algo
     per_episode = []
     bar = progress_bar(episodes, progress and episodes >= 3, "episodes", "ep")
     for i in range(episodes):
         frames = [] if (render and i == 0) else None
-        per_episode.append(run_episode(env, policy, seed + i, frames, trajectory=trajectory if i == 0 else None))
+        per_episode.append(run_episode(env, policy, seed + i, frames, trajectory=trajectory if i == 0 else None,
+                                       max_steps=max_steps))
         if frames is not None:
             import imageio.v3 as iio
 
@@ -202,6 +241,21 @@ def evaluate(policy_name: str, scenario: str, episodes: int, seed: int, action_m
     results.update(summarise(per_episode))
     results["per_episode"] = per_episode
     return results
+
+
+def _model_action_mode(model: pathlib.Path | None) -> str:
+    """The action mode a model's config.yml gives, else torque (the default for a plain zip)."""
+    if model is not None:
+        from baselines.policies import config_beside
+        from baselines.train import ConfigError
+
+        try:
+            config = config_beside(model)
+        except ConfigError as exc:
+            raise UsageError(f"--model {str(model)!r}: {exc}") from None
+        if config is not None:
+            return config.action_mode
+    return "torque"
 
 
 def format_table(results: dict) -> str:
@@ -222,14 +276,22 @@ def format_table(results: dict) -> str:
 
 def main(argv=None) -> int:
     parser = _Parser(description="Evaluate a policy on a scenario and write results JSON.")
-    parser.add_argument("--policy", required=True, help=f"one of {', '.join(POLICIES)}")
-    parser.add_argument("--scenario", default="paper_concave", help="built-in name or a scenario YAML path")
+    parser.add_argument("--policy", default=None, help=f"one of {', '.join(POLICIES)} (with --model, default: "
+                        "the algorithm its config.yml or zip says)")
+    parser.add_argument("--scenario", default="paper_concave", help="built-in name (paper_convex, paper_concave, "
+                        "random) or a scenario YAML path")
     parser.add_argument("--episodes", type=int, default=20)
     parser.add_argument("--seed", type=int, default=0, help="episode i is reset with seed + i")
     parser.add_argument("--out", type=pathlib.Path, required=True, help="results JSON path")
     parser.add_argument("--render", type=pathlib.Path, default=None, help="write a GIF of the first episode")
-    parser.add_argument("--action-mode", default="torque", choices=ACTION_MODES)
-    parser.add_argument("--model", type=pathlib.Path, default=None, help="a learned policy's saved model")
+    parser.add_argument("--action-mode", default=None, choices=ACTION_MODES,
+                        help="default: the model's config.yml's, else torque")
+    parser.add_argument("--model", type=pathlib.Path, default=None, help="a learned policy's saved model (a .zip)")
+    parser.add_argument("--task", default=None, choices=TASKS,
+                        help="a --model's task: checked against its config.yml, or given for a plain zip (default transport)")
+    parser.add_argument("--wrapper", default=None, choices=WRAPPERS,
+                        help="a --model's wrapper: checked against its config.yml, or given for a plain zip (default central)")
+    parser.add_argument("--max-steps", type=int, default=None, help="end each episode after this many control steps")
     parser.add_argument("--quiet", action="store_true", help="no progress bar and no table")
     try:
         args = parser.parse_args(argv)
@@ -244,7 +306,8 @@ def main(argv=None) -> int:
         except OSError as exc:
             raise UsageError(f"--out {str(args.out)!r}: cannot create its folder ({exc.strerror})") from None
         results = evaluate(args.policy, args.scenario, args.episodes, args.seed, args.action_mode, args.render,
-                           args.model, progress=not args.quiet)
+                           args.model, progress=not args.quiet, task=args.task, wrapper=args.wrapper,
+                           max_steps=args.max_steps)
     except UsageError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

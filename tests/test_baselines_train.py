@@ -433,7 +433,11 @@ def test_learned_policy_errors(runs, tmp_path, capsys):
              (["--policy", "ppo"], "--policy ppo needs --model"),
              (["--policy", "ppo", "--model", str(velocity_dir / "final_model.zip"), "--action-mode", "torque"],
               "was trained in velocity mode; evaluate it with --action-mode velocity"),
-             (["--policy", "ppo", "--model", str(lonely)], "no config.yml next to"),
+             # no config.yml: the flags say the task and wrapper, checked against the model's spaces
+             (["--policy", "ppo", "--model", str(lonely), "--wrapper", "shared"],
+              "observation shape (213,) does not fit this env: --task transport --wrapper shared expects (71,)"),
+             (["--policy", "sac", "--model", str(lonely)], "is a ppo model, not sac"),
+             (["--model", model, "--task", "track"], "was trained with --task transport (its config.yml), not track"),
              (["--policy", "expert", "--model", model], "--model is for learned policies")]
     for args, message in cases:
         code, res = run_evaluate(tmp_path, *args)

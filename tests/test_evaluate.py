@@ -121,3 +121,67 @@ def test_random_policy_episodes_are_reproducible_on_their_own(tmp_path):
     _, one = run(tmp_path, "--policy", "random", "--scenario", "paper_convex", "--episodes", "1", "--seed", "6",
                  name="one.json")
     assert without_timing(two)["per_episode"][1] == without_timing(one)["per_episode"][0]
+
+
+# ------------------------------------------------------------------ plain SB3 zips (no config.yml)
+def _plain_model(tmp_path, algo: str):
+    """A tiny SB3 model of ``algo`` on the centralized Gymnasium id, saved as a plain zip."""
+    import gymnasium
+    import stable_baselines3
+
+    import baselines  # noqa: F401 - registers the ids
+
+    env = gymnasium.make("transport/CentralTransport-v0", scenario="paper_convex", max_cycles=50)
+    cls = getattr(stable_baselines3, algo.upper())
+    kwargs = {"n_steps": 64, "batch_size": 64, "n_epochs": 1} if algo == "ppo" else {"n_steps": 16}
+    model = cls("MlpPolicy", env, seed=0, device="cpu", policy_kwargs={"net_arch": [16]}, **kwargs)
+    model.learn(128)
+    path = tmp_path / f"my_{algo}.zip"
+    model.save(path)
+    return path, env
+
+
+@pytest.mark.parametrize("algo", ["ppo", "a2c"])
+def test_plain_sb3_zip_evaluates_with_defaults(tmp_path, algo):
+    import numpy as np
+
+    path, env = _plain_model(tmp_path, algo)
+    code, res = run(tmp_path, "--model", str(path), "--scenario", "paper_convex", "--episodes", "1", "--max-steps", "20")
+    assert code == 0 and set(res) == TOP
+    assert (res["policy"], res["task"], res["action_mode"], res["model"]) == (algo, "transport", "torque", str(path))
+    assert res["per_episode"][0]["steps"] == 20 and res["success_rate"] == 0.0
+    # the same 20 steps through gymnasium and the model itself: the evaluation fed it the same observations
+    from baselines.policies import sb3_class
+
+    import gymnasium
+
+    model = sb3_class(algo).load(path, device="cpu")
+    env = gymnasium.make("transport/CentralTransport-v0", scenario="paper_convex")  # max_cycles as evaluated
+    obs, _ = env.reset(seed=0)
+    for _ in range(20):
+        action, _ = model.predict(obs, deterministic=True)
+        obs, *_ = env.step(np.clip(action, -1.0, 1.0))
+    snap = env.unwrapped.parallel.unwrapped.snapshot()
+    assert res["per_episode"][0]["final_goal_distance_m"] == pytest.approx(
+        float(np.hypot(*(snap.goal - snap.object_pose[:2]))), abs=1e-12)
+
+
+def test_plain_sb3_zip_errors_name_what_was_expected(tmp_path, capsys):
+    path, _ = _plain_model(tmp_path, "a2c")
+    cases = [(["--model", str(path), "--wrapper", "shared"], "observation shape (213,) does not fit this env: "
+                                                              "--task transport --wrapper shared expects (71,)"),
+             (["--model", str(path), "--task", "track"], "--task track --wrapper central expects ("),
+             (["--model", str(path), "--policy", "ppo"], "is a a2c model, not ppo"),
+             (["--policy", "expert", "--task", "track"], "--task and --wrapper are for learned models"),
+             (["--model", str(path), "--max-steps", "0"], "--max-steps must be >= 1")]
+    for args, message in cases:
+        code, res = run(tmp_path, *args, "--episodes", "1")
+        err = capsys.readouterr().err
+        assert code == 2 and res is None and err.count("\n") == 1 and message in err, (args, err)
+    not_sb3 = tmp_path / "notes.zip"
+    import zipfile
+
+    with zipfile.ZipFile(not_sb3, "w") as archive:
+        archive.writestr("readme.txt", "hello")
+    code, _ = run(tmp_path, "--model", str(not_sb3))
+    assert code == 2 and "is not a Stable-Baselines3 model zip" in capsys.readouterr().err

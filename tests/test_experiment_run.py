@@ -373,3 +373,23 @@ def test_resume_after_sigkill_gives_the_uninterrupted_results(tmp_path):
     sessions = json.loads((killed / "timing.json").read_text())
     assert len(sessions) == 1 and sessions[0]["resumed"] is True  # the killed session recorded none
     assert sorted(report_links(killed)) == sorted(p.name for p in (killed / "plots").iterdir())
+
+
+def test_a_scenario_yaml_path_runs_end_to_end(tmp_path, capsys):
+    """A config naming a scenario by a YAML path (relative to the config's folder): the expert on
+    a copy of paper_convex gives the built-in's numbers, under the file's stem."""
+    builtin = REPO / "envs" / "transport" / "scenarios" / "paper_convex.yaml"
+    (tmp_path / "maps").mkdir()
+    (tmp_path / "maps" / "convex_copy.yaml").write_text(builtin.read_text())
+    config = fixed_config(tmp_path, scenarios=["paper_convex", "maps/convex_copy.yaml"], policies=["expert"])
+    out = tmp_path / "run"
+    assert runner.main([str(config), "--out", str(out), "--quiet"]) == 0
+    copy = json.loads((out / "evals" / "expert-convex_copy.json").read_text())
+    ref = json.loads((out / "evals" / "expert-paper_convex.json").read_text())
+    assert copy["scenario"] == "convex_copy" and copy["success_rate"] == 1.0
+    for key in ("mean_episode_time_s", "mean_tracking_rmse_m", "collisions"):
+        assert copy[key] == ref[key], key
+    saved = yaml.safe_load((out / "config.yml").read_text())
+    assert saved["scenarios"][1]["name"] == str((tmp_path / "maps" / "convex_copy.yaml").resolve())
+    rows = json.loads((out / "summary.json").read_text())
+    assert sorted(r["scenario"] for r in rows) == ["convex_copy", "paper_convex"]

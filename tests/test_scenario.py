@@ -640,3 +640,45 @@ def test_yaml_non_numeric_string_keeps_its_error(tmp_path):
     path.write_text(yaml.safe_dump(edited(**{"object.mass": "1e"})))
     with pytest.raises(ValueError, match=r"object\.mass must be a number, got '1e'"):
         load(str(path))
+
+
+# --------------------------------------------------------------------------------------------
+# The scenario-spec resolver shared by every CLI (envs/transport/scenario_spec.py)
+
+
+def test_resolver_names_paths_and_seed_ranges(tmp_path):
+    from envs.transport.scenario_spec import ScenarioSpec, resolve_scenario
+
+    assert resolve_scenario("paper_convex") == ScenarioSpec("paper_convex", "paper_convex", None)
+    family = resolve_scenario({"name": "random", "seeds": [3, 6]})
+    assert family == ScenarioSpec("random", "random", (3, 4, 5)) and family.is_family
+    (tmp_path / "maps").mkdir()
+    (tmp_path / "maps" / "box.yaml").write_text(yaml.safe_dump(BASE))
+    spec = resolve_scenario("maps/box.yaml", base=tmp_path)
+    assert spec == ScenarioSpec(str((tmp_path / "maps" / "box.yaml").resolve()), "box", None) and not spec.is_family
+    assert load_scenario(spec.spec, robot_radius=R) == dataclasses.replace(load(BASE), name="box")
+
+
+@pytest.mark.parametrize("entry,field,message", [
+    ("paper_round", "", "'paper_round' is neither a built-in (paper_convex, paper_concave, random) nor a file"),
+    ({"name": "random", "seeds": [2, 2]}, "seeds", "0 <= start < stop"),
+    ({"name": "random", "seeds": [0]}, "seeds", "must be [start, stop]"),
+    ({"name": "random", "seeds": [0, 1.5]}, "seeds", "of integers"),
+    ({"name": "random", "episodes": 3}, "", "needs 'name' and may have 'seeds'"),
+    (3, "", "must be a scenario name or path, got 3"),
+])
+def test_resolver_errors_name_the_problem(entry, field, message):
+    from envs.transport.scenario_spec import ScenarioSpecError, resolve_scenario
+
+    with pytest.raises(ScenarioSpecError) as info:
+        resolve_scenario(entry)
+    assert info.value.field == field and message in info.value.detail
+
+
+def test_resolver_reports_an_invalid_file_first_line(tmp_path):
+    from envs.transport.scenario_spec import ScenarioSpecError, resolve_scenario
+
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(edited(**{"object.mass": -1.0})))
+    with pytest.raises(ScenarioSpecError, match=r"is an invalid scenario: object\.mass must be > 0"):
+        resolve_scenario(str(path))
