@@ -78,8 +78,8 @@ class Rollout:
 
 
 class FrameRecorder(RolloutObserver):
-    """Appends to ``frames`` the rendered frame (``env.render()``, an rgb_array env) at half size
-    (every second pixel) after the reset and after every ``every``-th step."""
+    """Appends to ``frames`` the rendered frame (``env.render()``, an rgb_array env) at full size
+    after the reset and after every ``every``-th step."""
 
     def __init__(self, frames: list, every: int = 10):
         if not (isinstance(every, int) and every >= 1):
@@ -90,13 +90,38 @@ class FrameRecorder(RolloutObserver):
 
     def on_reset(self, env, observation):
         self._steps = 0
-        self.frames.append(env.render()[::2, ::2])
+        self.frames.append(env.render())
 
     def on_step(self, env, actions, rewards, infos):
         self._steps += 1
         if self._steps % self.every == 0:
-            self.frames.append(env.render()[::2, ::2])
+            self.frames.append(env.render())
         return False
+
+
+class RenderText(RolloutObserver):
+    """Puts the policy's ``phase`` (when it has one that is not None: the expert's "approach",
+    "transport", ...) into the env's ``render_text`` overlay after the reset and after every
+    ``predict``, so the frames rendered after the step show it. Place it before a
+    ``FrameRecorder``."""
+
+    def __init__(self, policy):
+        self.policy = policy
+
+    def _update(self, env) -> None:
+        phase = getattr(self.policy, "phase", None)
+        text = env.unwrapped.render_text
+        if phase is None:
+            text.pop("phase", None)
+        else:
+            text["phase"] = str(phase)
+
+    def on_reset(self, env, observation):
+        self._update(env)
+
+    def on_action(self, env, observation, actions):
+        self._update(env)
+        return actions
 
 
 class StepLimit(RolloutObserver):

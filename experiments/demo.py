@@ -4,8 +4,8 @@
 
 Rolls out the scripted expert (the paper's method, torque mode) or a seeded random policy until
 the episode ends or ``--steps`` control steps have passed, through the same episode loop as
-``experiments.evaluate``. Writes ``OUT/rollout.gif`` (every 10th step, half size) and
-``OUT/summary.json``, and prints the summary.
+``experiments.evaluate``. Writes ``OUT/rollout.gif`` (every 10th step, 722 px, with the time,
+the expert's phase and a legend overlaid) and ``OUT/summary.json``, and prints the summary.
 """
 
 from __future__ import annotations

@@ -54,7 +54,8 @@ name or a YAML path; the shared resolver of every command).
 
 Bad arguments (unknown policy, missing file, invalid scenario, negative seed, a ``--render``
 path that is not a .gif, ``--model`` for a policy that takes none) print one line and exit 2,
-before any episode runs. ``--render`` stores every 10th frame of the first episode at half size.
+before any episode runs. ``--render`` stores every 10th frame of the first episode (722 px on the arena's longer side, with
+the time, the policy's phase and a legend overlaid).
 """
 
 from __future__ import annotations
@@ -66,7 +67,7 @@ import sys
 
 import numpy as np
 
-from controllers.rollout import FrameRecorder, PoseRecorder, StepLimit, rollout
+from controllers.rollout import FrameRecorder, PoseRecorder, RenderText, StepLimit, rollout
 from baselines.policies import LOADABLE_ALGOS
 from baselines.tasks import TASKS
 from baselines.train import WRAPPERS
@@ -121,7 +122,7 @@ def run_episode(env, policy, seed: int, frames: list | None = None, frame_every:
     """One episode reset with ``seed`` (``controllers.rollout.rollout``: a policy with its own
     generator is reseeded with ``seed`` too, so each episode is reproducible on its own); returns
     its metrics (see the module docstring). With ``frames``, every ``frame_every``-th rendered
-    frame is appended at half size. With ``trajectory`` (a dict), it is filled with numpy arrays:
+    frame is appended (full size, the policy's phase overlaid: ``RenderText``). With ``trajectory`` (a dict), it is filled with numpy arrays:
     ``time`` (T,) [s], ``robot_poses`` (T, 3, 3) and ``object_pose`` (T, 3) [m, m, rad] from the
     reset on, ``goal`` (2,), ``goal_tolerance``, ``arena`` (2,), ``object_vertices`` (N, 2) at
     the reset, and ``tracking_errors`` (K, 3) [m] (the policy's ``reference_errors``: per step
@@ -130,7 +131,7 @@ def run_episode(env, policy, seed: int, frames: list | None = None, frame_every:
     episode ends after that many steps (``controllers.rollout.StepLimit``)."""
     observers = [] if max_steps is None else [StepLimit(max_steps)]
     if frames is not None:
-        observers.append(FrameRecorder(frames, frame_every))
+        observers += [RenderText(policy), FrameRecorder(frames, frame_every)]
     if trajectory is not None:
         poses = PoseRecorder()
         observers.append(poses)

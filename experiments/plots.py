@@ -1,7 +1,8 @@
 """Matplotlib helpers for the env figures (Figs. 6-13 of the paper, from the pymunk env).
 
 Everything here draws on a given ``matplotlib.axes.Axes`` or writes a PNG; nothing runs a
-simulation. ``figure_module()`` selects the Agg backend before pyplot is imported, so the
+simulation. Colours come from ``envs.transport.palette`` (the render's too: a robot is the same
+colour in a frame and in a plot). ``figure_module()`` selects the Agg backend before pyplot is imported, so the
 plots work on a machine without a display.
 """
 
@@ -12,11 +13,11 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from envs.transport.palette import GOAL_COLOUR, OBJECT_COLOUR, OBSTACLE_COLOUR, ROBOT_COLOURS
+
 ROBOT_ROLES = ("leader", "follower 1", "follower 2")
 """Role names by robot row (agent order ``robot_0``, ``robot_1``, ``robot_2``, as in the paper's
 robot numbering; the expert pins ``robot_0`` as the leader)."""
-ROBOT_COLOURS = ("tab:blue", "tab:orange", "tab:green")
-"""One colour per robot row."""
 PHASE_STYLES = {"approach": "--", "transport": "-", "backoff": ":", "calculate": ":"}
 """Line style of a robot's path by the expert's phase."""
 
@@ -65,11 +66,11 @@ def draw_world(ax, obstacles, arena: tuple[float, float], goal: np.ndarray, goal
             patch = Circle(obstacle.center, obstacle.radius)
         else:
             patch = Polygon(np.asarray(obstacle.vertices), closed=True)
-        patch.set(facecolor="0.55", edgecolor="0.25", zorder=1)
+        patch.set(facecolor=OBSTACLE_COLOUR, edgecolor="0.25", zorder=1)
         ax.add_patch(patch)
     ax.add_patch(Rectangle((0.0, 0.0), arena[0], arena[1], fill=False, edgecolor="black", linewidth=2.5, zorder=1))
-    ax.add_patch(Circle(goal, goal_tolerance, fill=False, edgecolor="tab:red", linestyle="--", zorder=2))
-    ax.plot(*goal, marker="*", color="tab:red", markersize=12, linestyle="none", label="goal (tolerance circle)", zorder=5)
+    ax.add_patch(Circle(goal, goal_tolerance, fill=False, edgecolor=GOAL_COLOUR, linestyle="--", zorder=2))
+    ax.plot(*goal, marker="*", color=GOAL_COLOUR, markersize=12, linestyle="none", label="goal (tolerance circle)", zorder=5)
 
 
 def draw_outline(ax, vertices: np.ndarray, fill: str | None = None, **style) -> None:
@@ -113,7 +114,7 @@ def plot_trajectories(path: pathlib.Path, *, title: str, poses: np.ndarray, phas
     outline = lambda k: object_outline(initial_vertices, initial_centroid, object_poses[k])
     draw_outline(ax, outline(0), fill="0.88", color="0.45", linestyle="--", linewidth=1.2, label="object at start", zorder=2)
     if transport_index is not None:
-        draw_outline(ax, outline(transport_index), color="purple", linestyle="-.", linewidth=1.2,
+        draw_outline(ax, outline(transport_index), color=OBJECT_COLOUR, linestyle="-.", linewidth=1.2,
                      label="object at transport start", zorder=2)
     draw_outline(ax, outline(len(object_poses) - 1), color="black", linewidth=2.0, label="object at end", zorder=4)
     ax.plot(object_poses[:, 0], object_poses[:, 1], color="black", linestyle=":", linewidth=1.2,

@@ -38,9 +38,10 @@ import time
 import numpy as np
 
 from envs.files import atomic_write
+from envs.transport.palette import ROBOT_COLOURS
 
 from .evaluate import FIXED_POLICIES
-from .plots import ROBOT_COLOURS, draw_outline, draw_world, figure_module, frame_arena, object_outline, role_name
+from .plots import draw_outline, draw_world, figure_module, frame_arena, object_outline, role_name
 
 POLICY_COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:pink", "tab:olive",
                   "tab:cyan", "tab:red")

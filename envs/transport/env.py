@@ -149,7 +149,9 @@ class TransportEnv(ParallelEnv, EzPickle):
       Example:
       ``transport_v0.parallel_env(scenario="random", generator=RandomScenarioParams(max_obstacles=0))``.
     * ``action_mode``: ``"torque"`` (default) or ``"velocity"``.
-    * ``render_mode``: ``None``, ``"human"`` or ``"rgb_array"`` (pygame-ce, imported lazily).
+    * ``render_mode``: ``None``, ``"human"`` or ``"rgb_array"`` (pygame-ce, imported lazily;
+      frames 722 px on the arena's longer side, in ``envs.transport.palette``'s colours, with
+      the time, the ``render_text`` lines and a legend overlaid).
     * ``max_cycles``: truncation step count.
     * ``robot``, ``physics``, ``observation``, ``reward``: parameter dataclasses.
     Unknown keyword arguments raise ``TypeError``.
@@ -231,6 +233,10 @@ class TransportEnv(ParallelEnv, EzPickle):
         self.world: World | None = None
         self.scenario: Scenario | None = None
         self._renderer = None
+        self.render_text: dict[str, str] = {}
+        """Lines the render overlays under the time, ``{label: text}`` (e.g. ``{"phase":
+        "transport"}``): set by the caller, since the env knows no policy
+        (``controllers.rollout.RenderText`` sets a policy's phase)."""
         self._np_random = None
         self._needs_reset = True
 
