@@ -18,7 +18,6 @@ from baselines.train import ALGOS, OFF_POLICY, SEED_STRIDE, WRAPPERS, load_hyper
 from baselines.train import ConfigError as TrainConfigError
 from envs.files import read_yaml
 from envs.transport.env import ACTION_MODES
-from envs.transport.scenario import BUILTIN_NAMES
 from envs.transport.scenario_spec import ScenarioSpecError, resolve_scenario
 
 from .evaluate import FIXED_POLICIES
@@ -112,8 +111,10 @@ class Scenario:
     def __post_init__(self) -> None:
         if not isinstance(self.spec, str) or not isinstance(self.label, str):
             raise ConfigError(f"must be a scenario name or path, got {self.spec!r}", "")
-        if self.spec not in BUILTIN_NAMES and not pathlib.Path(self.spec).is_file():
-            raise ConfigError(f"{self.spec!r} is neither a built-in ({', '.join(BUILTIN_NAMES)}) nor a file", "")
+        try:
+            resolve_scenario(self.spec)
+        except ScenarioSpecError as exc:
+            raise ConfigError(exc.detail, "") from None
         if not (isinstance(self.seeds, tuple) and self.seeds):
             raise ConfigError(f"must give at least one seed, got {self.seeds!r}", "seeds")
         for s in self.seeds:
