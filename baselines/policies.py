@@ -88,6 +88,16 @@ class ModelSpec:
                 raise ValueError(f"ModelSpec.{field} must be one of {', '.join(choices)}, got {value!r}")
 
 
+def _spaces(row: int, task: str, wrapper: str) -> tuple[tuple[int], tuple[int]]:
+    """The (observation, action) shapes a model of ``task`` and ``wrapper`` acts on, for env
+    observation rows of ``row`` numbers (``track`` adds the planner reference's fields)."""
+    if task == "track":
+        from .tracking import REFERENCE_FIELDS
+
+        row += len(REFERENCE_FIELDS)
+    return ((3 * row,), (6,)) if wrapper == "central" else ((row,), (2,))
+
+
 class LearnedPolicy:
     """A model trained by ``baselines.train``, acting on the base env's (3, D) observations.
 
@@ -134,20 +144,18 @@ class LearnedPolicy:
         self.model = sb3_class(cfg.algo).load(model_path, device="cpu")
         self._env = env
         self.generator = None
-        width = base.observation_layout.size
         if cfg.task == "track":
-            from .tracking import REFERENCE_FIELDS, ReferenceGenerator
+            from .tracking import ReferenceGenerator
 
             self.generator = ReferenceGenerator(env)
-            width += len(REFERENCE_FIELDS)
-        central = cfg.wrapper == "central"
-        expected = {"observation": (3 * width,) if central else (width,), "action": (6,) if central else (2,)}
-        for space, shape in expected.items():
-            got = getattr(self.model, f"{space}_space").shape
-            if got != shape:
-                raise ConfigError(f"{model_path}: {space} shape {got} does not fit this env: --task {cfg.task} "
-                                  f"--wrapper {cfg.wrapper} expects {shape} (observation {3 * width} for central, "
-                                  f"{width} for shared; action 6 for central, 2 for shared)")
+        fits = {(t, w): _spaces(base.observation_layout.size, t, w) for t in TASKS for w in WRAPPERS}
+        got = (self.model.observation_space.shape, self.model.action_space.shape)
+        if got != fits[cfg.task, cfg.wrapper]:
+            others = [f"--task {t} --wrapper {w}" for (t, w), shapes in fits.items() if shapes == got]
+            raise ConfigError(f"{model_path}: observation/action shapes {got[0]}/{got[1]} do not fit this env: "
+                              f"--task {cfg.task} --wrapper {cfg.wrapper} expects {fits[cfg.task, cfg.wrapper][0]}/"
+                              f"{fits[cfg.task, cfg.wrapper][1]}"
+                              + (f" (they fit {' or '.join(others)})" if others else ""))
 
     @property
     def transport_errors(self):

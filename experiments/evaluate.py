@@ -54,8 +54,8 @@ name or a YAML path; the shared resolver of every command).
 
 Bad arguments (unknown policy, missing file, invalid scenario, negative seed, a ``--render``
 path that is not a .gif, ``--model`` for a policy that takes none) print one line and exit 2,
-before any episode runs. ``--render`` stores every 10th frame of the first episode (722 px on the arena's longer side, with
-the time, the policy's phase and a legend overlaid).
+before any episode runs. ``--render`` stores every 10th frame of the first episode (722 px on the
+arena's longer side, with the time, the policy's phase and a legend overlaid).
 """
 
 from __future__ import annotations
@@ -122,8 +122,8 @@ def run_episode(env, policy, seed: int, frames: list | None = None, frame_every:
     """One episode reset with ``seed`` (``controllers.rollout.rollout``: a policy with its own
     generator is reseeded with ``seed`` too, so each episode is reproducible on its own); returns
     its metrics (see the module docstring). With ``frames``, every ``frame_every``-th rendered
-    frame is appended (full size, the policy's phase overlaid: ``RenderText``). With ``trajectory`` (a dict), it is filled with numpy arrays:
-    ``time`` (T,) [s], ``robot_poses`` (T, 3, 3) and ``object_pose`` (T, 3) [m, m, rad] from the
+    frame is appended (full size, the policy's phase overlaid: ``RenderText``). With
+    ``trajectory`` (a dict), it is filled with numpy arrays: ``time`` (T,) [s], ``robot_poses`` (T, 3, 3) and ``object_pose`` (T, 3) [m, m, rad] from the
     reset on, ``goal`` (2,), ``goal_tolerance``, ``arena`` (2,), ``object_vertices`` (N, 2) at
     the reset, and ``tracking_errors`` (K, 3) [m] (the policy's ``reference_errors``: per step
     with a planner reference, approach and transport, the robots' position errors to it, 0.1 s
@@ -194,7 +194,8 @@ def evaluate(policy_name: str | None, scenario: str, episodes: int, seed: int, a
     ``trajectory`` (a dict), the first episode's trajectory is recorded into it (``run_episode``).
     ``policy_name`` None (with ``model``): the model's own algorithm. ``action_mode`` None: the
     model's config.yml's, else torque. ``task``/``wrapper``: a learned model's (see
-    ``make_policy``). ``max_steps``: end each episode after that many steps (default: at the env's end)."""
+    ``make_policy``). ``max_steps``: end each episode after that many steps (default: at the
+    env's end)."""
     if policy_name is None and model is None:
         raise UsageError("the following arguments are required: --policy (or --model, whose algorithm it reads)")
     if policy_name is not None and policy_name not in POLICIES:

@@ -23,7 +23,9 @@ evaluation: {episodes: 3, seed: 0}   # per fixed scenario: episodes with reset s
 ```
 
 The config is read into the frozen dataclasses of ``experiments.config`` (``load_config``), all
-checked before any work starts; an error names the bad key (exit code 2).
+checked before any work starts; an error names the bad key (exit code 2). A ``scenarios`` entry
+is resolved as every command's ``--scenario`` is (``envs.transport.scenario_spec``): a scenario
+file must exist and load.
 Learned policies are trained on the scenario they are evaluated on (``random``: on random
 scenarios from the training seeds, which never overlap evaluation seeds; see
 ``baselines.train``). The expert and random policy do not learn and have no task: they are

@@ -435,7 +435,7 @@ def test_learned_policy_errors(runs, tmp_path, capsys):
               "was trained in velocity mode; evaluate it with --action-mode velocity"),
              # no config.yml: the flags say the task and wrapper, checked against the model's spaces
              (["--policy", "ppo", "--model", str(lonely), "--wrapper", "shared"],
-              "observation shape (213,) does not fit this env: --task transport --wrapper shared expects (71,)"),
+              "shapes (213,)/(6,) do not fit this env: --task transport --wrapper shared expects (71,)/(2,)"),
              (["--policy", "sac", "--model", str(lonely)], "is a ppo model, not sac"),
              (["--model", model, "--task", "track"], "was trained with --task transport (its config.yml), not track"),
              (["--policy", "expert", "--model", model], "--model is for learned policies")]

@@ -168,8 +168,9 @@ def test_plain_sb3_zip_evaluates_with_defaults(tmp_path, algo):
 
 def test_plain_sb3_zip_errors_name_what_was_expected(tmp_path, capsys):
     path, _ = _plain_model(tmp_path, "a2c")
-    cases = [(["--model", str(path), "--wrapper", "shared"], "observation shape (213,) does not fit this env: "
-                                                              "--task transport --wrapper shared expects (71,)"),
+    cases = [(["--model", str(path), "--wrapper", "shared"], "shapes (213,)/(6,) do not fit this env: --task transport "
+                                                              "--wrapper shared expects (71,)/(2,) (they fit --task "
+                                                              "transport --wrapper central)"),
              (["--model", str(path), "--task", "track"], "--task track --wrapper central expects ("),
              (["--model", str(path), "--policy", "ppo"], "is a a2c model, not ppo"),
              (["--policy", "expert", "--task", "track"], "--task and --wrapper are for learned models"),
