@@ -1,7 +1,7 @@
 """An experiment run's ``REPORT.md`` and ``plots/*.png``, drawn only from the files in the run
 folder (``experiments.run`` calls ``write_report`` after the summary).
 
-The report holds the config's name and description, the command, the timing (``timing.json``
+The report holds the config's name and description, the command, the timing and backend (``timing.json``
 when an earlier session wrote it; ``experiments.run`` appends it after the report), the machine,
 the summary table (one line per row of ``summary.json``, grouped by scenario and task), and the
 plots with a line on how to read each:
@@ -199,6 +199,10 @@ def _timing_lines(run_dir: pathlib.Path) -> list[str]:
         kinds = ", ".join(f"{float(x['wall_time_s']):.1f} s" + (" (resumed)" if x.get("resumed") else "") for x in sessions)
         lines.append(f"* Wall time of the units: {total:.1f} s in {len(sessions)} session(s) ({kinds}); the last "
                      f"finished {last} (timing.json)")
+        where = sessions[-1]
+        if "backend" in where:  # older runs did not record it
+            lines.append(f"* Backend of the last session: {where['backend']}, {where.get('cpus')} CPUs on "
+                         f"{where.get('nodes')} node(s), --jobs {where.get('jobs')}")
     else:
         lines.append("* Wall time: not recorded (timing.json is written when the units are done)")
     return lines

@@ -2,6 +2,7 @@
 and write the results, a report and plots.
 
     python -m experiments.run experiments/configs/quick.yaml [--out DIR] [--resume] [--jobs N]
+                              [--backend local|ray] [--address auto|HOST:PORT]
 
 ## The config (YAML; paths in it are relative to the config file's folder)
 
@@ -39,11 +40,14 @@ evaluated once per scenario, and their row is repeated for every task.
 * ``summary.json``: one row per (scenario, task, policy), see ``experiments.summary``;
 * ``REPORT.md`` and ``plots/*.png`` (``experiments.report``);
 * ``timing.json``: per session (the first run, each resume) the units' wall time [s], when it
-  finished, and ``--jobs``.
+  finished, ``--jobs``, the backend, and the nodes and CPUs the units ran on.
 
 Units run in order (training before its evaluation); ``--jobs N`` runs up to N at once in
-worker processes. Every result file is written atomically (to a temporary name, then renamed),
-so a killed run never leaves a half file. ``--resume`` (with ``--out DIR``, or alone to take the
+worker processes. ``--backend ray`` runs them as Ray tasks instead (``experiments.ray_backend``;
+the results are the same): on a private local cluster of ``--jobs`` CPUs, or with ``--address``
+on a running cluster (docs/cluster.md); a unit whose worker or node dies is retried, and a retry
+resumes like ``--resume``. Every result file is written atomically (to a temporary name, then
+renamed), so a killed run never leaves a half file. ``--resume`` (with ``--out DIR``, or alone to take the
 newest ``runs/<name>-*``) skips finished units, continues interrupted training from its last
 checkpoint, and rewrites the summary and report.
 """
@@ -51,6 +55,7 @@ checkpoint, and rewrites the summary and report.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import csv
 import io
 import json
@@ -59,6 +64,7 @@ import pathlib
 import shlex
 import sys
 import time
+from collections.abc import Iterator
 
 import numpy as np
 import yaml
@@ -66,6 +72,10 @@ import yaml
 from envs.files import atomic_write
 
 from .config import ConfigError, Experiment, Unit, load_config
+
+BACKENDS = ("local", "ray")
+"""Where the units run: ``local`` worker processes (``--jobs``), or ``ray`` tasks
+(``experiments.ray_backend``, on a private local cluster or the one ``--address`` names)."""
 
 
 # ---------------------------------------------------------------------- files
@@ -138,20 +148,28 @@ def _worker_init() -> None:
     torch.set_num_threads(1)
 
 
-def _run_units(units: list[Unit], exp: Experiment, run_dir: pathlib.Path, jobs: int, progress: bool) -> None:
+def _run_units(units: list[Unit], exp: Experiment, run_dir: pathlib.Path, jobs: int, progress: bool,
+               backend: str = "local") -> None:
     from envs.files import progress_bar
 
     bar = progress_bar(len(units), progress, "units", "unit")
     n = len(units)
+    k = 0
 
-    def report(k: int, unit: Unit, status: str, seconds: float) -> None:
+    def report(unit: Unit, status: str, seconds: float) -> None:
+        nonlocal k
+        k += 1
         bar.write(f"[{k}/{n}] {unit.kind:<5} {unit.id}: {status} ({seconds:.1f} s)")
         bar.update(1)
 
-    if jobs <= 1:
-        for k, unit in enumerate(units, 1):
+    if backend == "ray":
+        from .ray_backend import run_units
+
+        run_units(units, exp, run_dir, report)
+    elif jobs <= 1:
+        for unit in units:
             tic = time.perf_counter()
-            report(k, unit, run_unit(unit, exp, run_dir), time.perf_counter() - tic)
+            report(unit, run_unit(unit, exp, run_dir), time.perf_counter() - tic)
     else:
         import concurrent.futures as cf
         import multiprocessing
@@ -159,7 +177,6 @@ def _run_units(units: list[Unit], exp: Experiment, run_dir: pathlib.Path, jobs: 
         done: set[str] = set()
         pending = list(units)
         running: dict = {}
-        k = 0
         with cf.ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("spawn"), initializer=_worker_init) as pool:
             while pending or running:
                 for unit in list(pending):
@@ -174,9 +191,25 @@ def _run_units(units: list[Unit], exp: Experiment, run_dir: pathlib.Path, jobs: 
                     status = future.result()  # a unit's error stops the run (resume continues it)
                     if unit.kind == "train":
                         done.add(unit.id)  # what evaluations wait for
-                    k += 1
-                    report(k, unit, status, time.perf_counter() - tic)
+                    report(unit, status, time.perf_counter() - tic)
     bar.close()
+
+
+@contextlib.contextmanager
+def _cluster(backend: str, address: str | None, jobs: int) -> Iterator[dict]:
+    """The machines the units run on, described for timing.json: ``backend``, ``nodes``,
+    ``cpus`` (local: this machine's; ray: the cluster's, connected while in the block)."""
+    if backend == "local":
+        if address is not None:
+            raise ConfigError("--address needs --backend ray")
+        yield {"backend": "local", "nodes": 1, "cpus": os.cpu_count()}
+    elif backend == "ray":
+        from .ray_backend import connect
+
+        with connect(address, jobs) as cluster:
+            yield cluster
+    else:
+        raise ConfigError(f"--backend must be one of {', '.join(BACKENDS)}, got {backend!r}")
 
 
 # ---------------------------------------------------------------------- results
@@ -204,10 +237,9 @@ def write_results(exp: Experiment, run_dir: pathlib.Path, plots: bool = True) ->
     return rows
 
 
-def run(config: os.PathLike, out: os.PathLike | None = None, resume: bool = False, jobs: int = 1,
-        progress: bool = True, command: str | None = None) -> pathlib.Path:
-    """Run (or resume) the experiment; returns the run folder."""
-    exp = load_config(config)
+def _run_folder(exp: Experiment, out: os.PathLike | None, resume: bool) -> pathlib.Path:
+    """The run folder (absolute: Ray workers do not start in this folder), checked: to resume,
+    a run of the same config; else a path that holds no run. Writes nothing."""
     if resume:
         if out is None:
             candidates = sorted(pathlib.Path("runs").glob(f"{exp.name}-*"))
@@ -226,16 +258,33 @@ def run(config: os.PathLike, out: os.PathLike | None = None, resume: bool = Fals
             raise ConfigError(f"--out {str(run_dir)!r} is a file, not a folder")
         if (run_dir / "config.yml").is_file():
             raise ConfigError(f"{str(run_dir)!r} already holds a run: add --resume to continue it")
+    return run_dir.absolute()
+
+
+def run(config: os.PathLike, out: os.PathLike | None = None, resume: bool = False, jobs: int = 1,
+        progress: bool = True, command: str | None = None, backend: str = "local",
+        address: str | None = None) -> pathlib.Path:
+    """Run (or resume) the experiment; returns the run folder (absolute). ``backend`` "local"
+    (``jobs`` worker processes) or "ray" (``experiments.ray_backend``: ``address`` None for a
+    private local cluster of ``jobs`` CPUs, else the cluster to join)."""
+    exp = load_config(config)
+    run_dir = _run_folder(exp, out, resume)
+    with _cluster(backend, address, jobs) as cluster:  # before the folder is made: a failed connection leaves none
         run_dir.mkdir(parents=True, exist_ok=True)
-        atomic_write(run_dir / "config.yml", yaml.safe_dump(exp.resolved, sort_keys=False))
-        atomic_write(run_dir / "command.txt", (command or f"python -m experiments.run {config}") + "\n")
-    tic = time.perf_counter()
-    _run_units(exp.units(), exp, run_dir, jobs, progress)
-    wall = time.perf_counter() - tic
+        if backend == "ray":
+            from .ray_backend import check_shared
+
+            check_shared(run_dir)
+        if not resume:
+            atomic_write(run_dir / "config.yml", yaml.safe_dump(exp.resolved, sort_keys=False))
+            atomic_write(run_dir / "command.txt", (command or f"python -m experiments.run {config}") + "\n")
+        tic = time.perf_counter()
+        _run_units(exp.units(), exp, run_dir, jobs, progress, backend)
+        wall = time.perf_counter() - tic
     timing = run_dir / "timing.json"
     sessions = json.loads(timing.read_text()) if timing.is_file() else []
     sessions.append({"wall_time_s": wall, "finished": time.strftime("%Y-%m-%d %H:%M:%S"), "resumed": resume,
-                     "jobs": jobs})
+                     "jobs": jobs, **cluster})
     atomic_write(timing, json.dumps(sessions, indent=2))
     write_results(exp, run_dir)
     return run_dir
@@ -251,7 +300,13 @@ def main(argv=None) -> int:
     parser.add_argument("config", type=pathlib.Path)
     parser.add_argument("--out", type=pathlib.Path, default=None, help="run folder (default runs/<name>-<timestamp>)")
     parser.add_argument("--resume", action="store_true", help="continue the run in --out (or the newest runs/<name>-*)")
-    parser.add_argument("--jobs", type=int, default=1, help="units run at once (worker processes)")
+    parser.add_argument("--jobs", type=int, default=1,
+                        help="units run at once (local: worker processes; ray without --address: the private cluster's CPUs)")
+    parser.add_argument("--backend", choices=BACKENDS, default="local",
+                        help="local: worker processes on this machine; ray: Ray tasks (experiments.ray_backend)")
+    parser.add_argument("--address", default=None,
+                        help="with --backend ray: the cluster to join (auto: the one `ray start` runs here; HOST:PORT); "
+                             "default: a private local cluster")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     raw = sys.argv[1:] if argv is None else list(argv)
     try:
@@ -259,7 +314,8 @@ def main(argv=None) -> int:
         if args.jobs < 1:
             raise ConfigError(f"--jobs must be >= 1, got {args.jobs}")
         run_dir = run(args.config, args.out, args.resume, args.jobs, progress=not args.quiet,
-                      command="python -m experiments.run " + shlex.join(raw))
+                      command="python -m experiments.run " + shlex.join(raw), backend=args.backend,
+                      address=args.address)
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
