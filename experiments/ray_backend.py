@@ -18,9 +18,10 @@ every unit runs as a Ray task, on a private local cluster or on a running one (`
   (every result file is written atomically, so a dead worker leaves no half file). A unit that
   raises is not retried.
 * **Files**: the run folder is absolute, and every node must see it at the same path (a shared
-  filesystem). ``check_shared`` runs a probe task on each node with CPUs that reads a sentinel
-  file the driver wrote, and stops with a clear error where the folder is not shared. The driver
-  alone writes the summary, the report and timing.json.
+  filesystem), and the files the config names too. ``check_shared`` runs a probe task on each
+  node with CPUs that reads a sentinel file the driver wrote and looks for those files, and
+  stops with a clear error where they are not shared. The driver alone writes the summary, the
+  report and timing.json.
 
 Running on a cluster (``ray up``, ``ray start``, token authentication): docs/cluster.md.
 """
@@ -35,6 +36,7 @@ import time
 from collections.abc import Callable, Iterator
 
 from envs.files import atomic_write
+from envs.transport.scenario import BUILTIN_NAMES
 
 from .config import ConfigError, Experiment, Unit
 
@@ -70,14 +72,18 @@ def _unit_task(unit: Unit, exp: Experiment, run_dir: str, *training) -> tuple[st
     return status, time.perf_counter() - tic
 
 
-def _probe_task(path: str, token: str) -> str | None:
-    """On one node: None when the file ``path`` holds ``token``, else why not (with the host)."""
+def _probe_task(path: str, token: str, files: tuple[str, ...] = ()) -> str | None:
+    """On one node: None when the file ``path`` holds ``token`` and every one of ``files`` (the
+    config's scenario and hyperparameter files) exists, else why not (with the host)."""
     host = socket.gethostname()
     try:
         text = pathlib.Path(path).read_text()
     except OSError as exc:
         return f"{host} cannot read {path} ({exc.strerror})"
-    return None if text == token else f"{host} sees another file at {path} (a different folder under the same path)"
+    if text != token:
+        return f"{host} sees another file at {path} (a different folder under the same path)"
+    missing = [f for f in files if not pathlib.Path(f).is_file()]
+    return f"{host} has no {', '.join(missing)} (a file the config names)" if missing else None
 
 
 # ---------------------------------------------------------------------- the driver
@@ -119,10 +125,18 @@ def describe() -> dict:
     return {"backend": "ray", "nodes": len(nodes), "cpus": cpus}
 
 
-def check_shared(run_dir: pathlib.Path) -> None:
-    """Check that every alive node with CPUs sees ``run_dir`` (absolute) as the driver does: a
-    probe task pinned to each node reads a sentinel file written here. ``ConfigError`` naming the
-    nodes that do not (the folder must be on a filesystem shared by all nodes, same path)."""
+def config_files(exp: Experiment) -> tuple[str, ...]:
+    """The files a config names (scenario YAMLs, hyperparameter files; absolute paths), which the
+    workers read: every node needs them at the same path."""
+    scenarios = [s.spec for s in exp.scenarios if s.spec not in BUILTIN_NAMES]
+    return tuple(dict.fromkeys(scenarios + [p.hyperparams for p in exp.policies if p.hyperparams]))
+
+
+def check_shared(run_dir: pathlib.Path, exp: Experiment) -> None:
+    """Check that every alive node with CPUs sees ``run_dir`` (absolute) as the driver does, and
+    the files the config names (``config_files``): a probe task pinned to each node reads a
+    sentinel file written here. ``ConfigError`` naming the nodes that do not (the folder must be
+    on a filesystem shared by all nodes, at the same path). Nodes that join later are not checked."""
     import ray
     from ray.util.scheduling_strategies import NodeAffinitySchedulingStrategy
 
@@ -133,7 +147,7 @@ def check_shared(run_dir: pathlib.Path) -> None:
         probe = ray.remote(num_cpus=0, max_retries=0)(_probe_task)
         nodes = [n for n in ray.nodes() if n["Alive"] and n["Resources"].get("CPU", 0) > 0]
         refs = [probe.options(scheduling_strategy=NodeAffinitySchedulingStrategy(n["NodeID"], soft=False))
-                .remote(str(sentinel), token) for n in nodes]
+                .remote(str(sentinel), token, config_files(exp)) for n in nodes]
         failed = [f"node {n['NodeManagerAddress']}: {why}" for n, why in zip(nodes, ray.get(refs)) if why]
     finally:
         sentinel.unlink(missing_ok=True)

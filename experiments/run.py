@@ -274,7 +274,7 @@ def run(config: os.PathLike, out: os.PathLike | None = None, resume: bool = Fals
         if backend == "ray":
             from .ray_backend import check_shared
 
-            check_shared(run_dir)
+            check_shared(run_dir, exp)
         if not resume:
             atomic_write(run_dir / "config.yml", yaml.safe_dump(exp.resolved, sort_keys=False))
             atomic_write(run_dir / "command.txt", (command or f"python -m experiments.run {config}") + "\n")

@@ -33,6 +33,10 @@ def ray_cluster():
     ray.init(address="local", num_cpus=2, include_dashboard=False)
     yield
     ray.shutdown()
+    deadline = time.monotonic() + 10
+    while left := [pid for pid in _descendants(os.getpid()) if "ray" in _cmdline(pid)]:
+        assert time.monotonic() < deadline, f"Ray processes left after shutdown: {[_cmdline(p)[:80] for p in left]}"
+        time.sleep(0.1)
 
 
 def small_config(folder: pathlib.Path, timesteps: int = 64, fixed: tuple = ("expert",), **hp) -> pathlib.Path:
@@ -101,6 +105,12 @@ def test_probe_names_the_host_and_the_reason(tmp_path):
     assert "another file" in ray_backend._probe_task(str(sentinel), "abc")
     sentinel.write_text("abc")
     assert ray_backend._probe_task(str(sentinel), "abc") is None
+    config = small_config(tmp_path)
+    files = ray_backend.config_files(runner.load_config(config))
+    assert files == (str(tmp_path / "ppo_small.yml"),)  # built-in scenarios are not files
+    assert ray_backend._probe_task(str(sentinel), "abc", files) is None
+    (tmp_path / "ppo_small.yml").unlink()
+    assert f"has no {tmp_path / 'ppo_small.yml'}" in ray_backend._probe_task(str(sentinel), "abc", files)
 
 
 def _descendants(root: int) -> list[int]:
