@@ -56,6 +56,7 @@ def _strip(rows: list[dict]) -> list[dict]:
     return [{k: v for k, v in r.items() if k not in TIMING_KEYS} for r in rows]
 
 
+@pytest.mark.slow
 def test_ray_backend_gives_the_local_results(tmp_path, ray_cluster):
     config = small_config(tmp_path)
     local, remote = tmp_path / "local", tmp_path / "ray"
