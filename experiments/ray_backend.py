@@ -105,7 +105,9 @@ def connect(address: str | None, cpus: int) -> Iterator[dict]:
             else:
                 ray.init(address=address)
         except ConnectionError as exc:
-            raise ConfigError(f"--address {address}: no Ray cluster to join ({str(exc).splitlines()[0]})") from None
+            raise ConfigError(f"--address {address}: cannot join a Ray cluster ({str(exc).splitlines()[0]}); one with "
+                              "token authentication needs RAY_AUTH_MODE=token and its token here "
+                              "(docs/cluster.md)") from None
     try:
         yield describe()
     finally:
