@@ -43,6 +43,7 @@ def test_max_cycles(scenario, mode):
     max_cycles_test(module)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("scenario", BUILTIN_SCENARIOS)
 def test_render(scenario):
     def not_blank(image):

@@ -24,6 +24,8 @@ from experiments import run as runner
 
 from .test_experiment_run import PPO_TINY, write_yaml
 
+pytestmark = pytest.mark.slow  # every test here needs the local Ray cluster (ray.init, about 5 s)
+
 TIMING_KEYS = {"training_wall_s"}
 """The summary keys that are wall times (they differ between any two runs)."""
 
@@ -56,7 +58,6 @@ def _strip(rows: list[dict]) -> list[dict]:
     return [{k: v for k, v in r.items() if k not in TIMING_KEYS} for r in rows]
 
 
-@pytest.mark.slow
 def test_ray_backend_gives_the_local_results(tmp_path, ray_cluster):
     config = small_config(tmp_path)
     local, remote = tmp_path / "local", tmp_path / "ray"
@@ -138,7 +139,6 @@ def _cmdline(pid: int) -> str:
         return ""
 
 
-@pytest.mark.slow
 def test_a_worker_killed_in_a_training_is_retried_and_resumes(tmp_path, ray_cluster, capsys):
     config = small_config(tmp_path, timesteps=3000, fixed=(), checkpoint_freq=150)
     out = tmp_path / "run"
