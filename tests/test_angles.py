@@ -50,3 +50,16 @@ def test_angle_between():
     assert angle_between(np.array([1.0, 0.0]), np.array([0.0, 2.0])) == pytest.approx(PI / 2)
     assert angle_between(np.array([1.0, 0.0]), np.array([-3.0, 0.0])) == pytest.approx(PI)
     assert angle_between(np.array([1.0, 1.0]), np.array([2.0, 2.0])) == pytest.approx(0.0, abs=1e-7)
+
+
+def test_scalar_and_array_paths_agree_bit_for_bit_and_inputs_stay_untouched():
+    rng = np.random.default_rng(5)
+    angles = np.concatenate([rng.uniform(-100.0, 100.0, 20000), [-1e-20, -2 * PI - 1e-17, 3 * PI, -PI, PI]])
+    as_array = wrap_angle(angles)
+    assert np.array_equal(as_array, [wrap_angle(float(a)) for a in angles])
+    assert np.array_equal(as_array, [wrap_angle(np.float64(a)) for a in angles])
+    inside = np.array([0.1, -2.0, 3.0])
+    out = wrap_angle(inside)
+    out[0] = 9.0  # a new array, also on the fast path
+    assert inside[0] == 0.1
+    assert wrap_angle(np.array([])).shape == (0,)
