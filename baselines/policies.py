@@ -1,7 +1,7 @@
 """Trained SB3 models behind the one policy interface (``controllers.policy.Policy``), so that
 ``experiments.evaluate`` scores them with the same loop, seeds and metrics as the expert.
 
-A model written by ``baselines.train`` has a ``config.yml`` beside it (``find_config``) that
+A model written by ``baselines.train`` has a ``config.yml`` beside it (``config_beside``) that
 says its algorithm, task, wrapper and action mode. Any other SB3 zip (``PPO(...).save(...)``)
 of one of ``SB3_ALGOS`` is loaded too: its algorithm from the zip's own metadata
 (``zip_algo``) or as the caller names it, and its task, wrapper and action mode as the caller
@@ -26,18 +26,9 @@ LOADABLE_ALGOS = tuple(dict.fromkeys(ALGOS + SB3_ALGOS))
 """Every algorithm name a model may be loaded as: the trained ones and SB3's."""
 
 
-def find_config(model_path: pathlib.Path) -> TrainConfig:
-    """The ``TrainConfig`` of a saved model: ``config.yml`` next to it, or one folder up (for
-    ``checkpoints/``)."""
-    config = config_beside(model_path)
-    if config is None:
-        raise ConfigError(f"no config.yml next to {str(model_path)!r} (or one folder up): "
-                          "models are loaded from the folders baselines.train writes")
-    return config
-
-
 def config_beside(model_path: pathlib.Path) -> TrainConfig | None:
-    """``find_config``'s ``TrainConfig``, or None where neither folder has a config.yml."""
+    """The ``TrainConfig`` of a model saved by ``baselines.train``: ``config.yml`` next to it, or
+    one folder up (for ``checkpoints/``); None where neither folder has one."""
     model_path = pathlib.Path(model_path)
     for folder in (model_path.parent, model_path.parent.parent):
         if (folder / "config.yml").is_file():
@@ -187,5 +178,5 @@ class LearnedPolicy:
         return np.clip(action, -1.0, 1.0).astype(np.float32), state
 
 
-__all__ = ["ALGOS", "LOADABLE_ALGOS", "LearnedPolicy", "ModelSpec", "SB3_ALGOS", "config_beside", "find_config",
+__all__ = ["ALGOS", "LOADABLE_ALGOS", "LearnedPolicy", "ModelSpec", "SB3_ALGOS", "config_beside",
            "zip_algo"]

@@ -171,9 +171,11 @@ class TrainConfig:
         if isinstance(self.seed, bool) or not (isinstance(self.seed, int) and 0 <= self.seed < SEED_STRIDE):
             raise ConfigError(f"--seed must be an integer in [0, {SEED_STRIDE}), got {self.seed!r}")
         try:
-            resolve_scenario(self.scenario)
+            spec = resolve_scenario(self.scenario)
         except ScenarioSpecError as exc:
             raise ConfigError(f"--scenario {exc}") from None
+        # A YAML path is kept absolute, so that config.yml still loads from any other folder.
+        object.__setattr__(self, "scenario", spec.spec)
         if self.demos is not None and self.algo not in ("bc", "bc_ppo"):
             raise ConfigError(f"--demos is for bc and bc_ppo, not {self.algo}")
 
@@ -296,7 +298,7 @@ def read_config(out: pathlib.Path) -> TrainConfig:
     path = out / "config.yml"
     if not path.is_file():
         raise ConfigError(f"{str(out)!r} has no config.yml: not a training folder")
-    data = yaml.safe_load(path.read_text())
+    data = read_yaml(path, "training config", ConfigError)
     try:
         return TrainConfig(**data)
     except TypeError as exc:

@@ -315,5 +315,5 @@ class ExpertPolicy:
 
     def _make_plan(self, snap: Snapshot) -> Plan:
         """``controllers.planning.strategy.make_plan`` with this policy's strategy and the
-        episode's formation failures (one hook, which ``experiments/bench_expert.py`` times)."""
+        episode's formation failures (one hook, which ``benchmarks/bench_expert.py`` times)."""
         return make_plan(snap, self.params.strategy, self._failures)

@@ -82,7 +82,7 @@ class FrameRecorder(RolloutObserver):
     after the reset and after every ``every``-th step."""
 
     def __init__(self, frames: list, every: int = 10):
-        if not (isinstance(every, int) and every >= 1):
+        if not (isinstance(every, int) and not isinstance(every, bool) and every >= 1):
             raise ValueError(f"FrameRecorder.every must be an integer >= 1, got {every!r}")
         self.frames = frames
         self.every = every

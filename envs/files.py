@@ -80,6 +80,8 @@ def read_yaml(path: os.PathLike, what: str, error: type[Exception] = ValueError)
         return load_yaml(pathlib.Path(path).read_text())
     except OSError as exc:
         raise error(f"{what} {str(path)!r}: {exc.strerror}") from None
+    except UnicodeDecodeError:
+        raise error(f"{what} {str(path)!r} is not a text file (not UTF-8)") from None
     except yaml.YAMLError as exc:
         raise error(f"{what} {str(path)!r} is not valid YAML: {str(exc).splitlines()[0]}") from None
 

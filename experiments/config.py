@@ -26,8 +26,6 @@ TOP_KEYS = {"name", "description", "action_mode", "scenarios", "tasks", "policie
 """The keys a config may have (``name``, ``scenarios`` and ``policies`` are required)."""
 POLICY_KEYS = {"name", "label", "wrapper", "timesteps", "hyperparams", "tasks"}
 """The keys of a policy mapping."""
-SCENARIO_KEYS = {"name", "seeds"}
-"""The keys of a scenario mapping."""
 _NAME = re.compile(r"^[A-Za-z0-9_-]+$")
 
 

@@ -63,3 +63,13 @@ def test_scalar_and_array_paths_agree_bit_for_bit_and_inputs_stay_untouched():
     out[0] = 9.0  # a new array, also on the fast path
     assert inside[0] == 0.1
     assert wrap_angle(np.array([])).shape == (0,)
+
+
+def test_the_round_up_guard_and_signed_zero():
+    # (pi - x) % 2 pi rounds up to 2 pi for x just above pi, which without the guard gives -pi
+    just_above = float(np.nextafter(PI, 4.0))
+    assert -PI < wrap_angle(just_above) <= PI
+    assert wrap_angle(np.array([just_above]))[0] == wrap_angle(just_above)
+    # "unchanged, bit for bit" includes the sign of zero, and NaN through the array path
+    assert np.signbit(wrap_angle(-0.0)) and np.signbit(wrap_angle(np.array([-0.0, 1.0]))[0])
+    assert np.isnan(wrap_angle(np.array([np.nan, 0.1]))[0])

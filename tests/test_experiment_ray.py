@@ -140,7 +140,7 @@ def _cmdline(pid: int) -> str:
 
 
 def test_a_worker_killed_in_a_training_is_retried_and_resumes(tmp_path, ray_cluster, capsys):
-    config = small_config(tmp_path, timesteps=3000, fixed=(), checkpoint_freq=150)
+    config = small_config(tmp_path, timesteps=6000, fixed=(), checkpoint_freq=150)  # ~3 s of training after the first checkpoint, for the kill to land in
     out = tmp_path / "run"
     errors = []
     thread = threading.Thread(target=lambda: _run_catching(errors, config, out))
@@ -163,12 +163,12 @@ def test_a_worker_killed_in_a_training_is_retried_and_resumes(tmp_path, ray_clus
     assert not thread.is_alive() and not errors, errors
     assert killed and not (unit / "final_model.zip.tmp").exists()
     result = json.loads((unit / "training.json").read_text())
-    assert result["resumed"] is True and result["timesteps"] >= 3000
+    assert result["resumed"] is True and result["timesteps"] >= 6000
     (session,) = result["sessions"]  # the killed session recorded none; the retry is session 1
     assert session["session"] == 1 and session["start_timesteps"] >= 150  # it went on from a checkpoint
     assert "(resumed)" in capsys.readouterr().out
     rows = json.loads((out / "summary.json").read_text())
-    assert [r["policy"] for r in rows] == ["ppo"] and rows[0]["training_steps"] >= 3000
+    assert [r["policy"] for r in rows] == ["ppo"] and rows[0]["training_steps"] >= 6000
 
 
 def _run_catching(errors: list, config: pathlib.Path, out: pathlib.Path) -> None:

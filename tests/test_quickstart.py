@@ -17,6 +17,7 @@ BLOCKS = re.findall(r"^```python\n(.*?)^```$", QUICKSTART.read_text(), flags=re.
 EXPECTED_OUTPUT = {
     0: ("return ",),
     1: ("(6,)",),
+    2: ("512 2\n",),
     3: ("6\n",),
     4: ("torch.Size([50, 3, 71])", "torch.Size([50, 3])", "torch.Size([2, 20, 3, 1])"),
     # The SuperSuit bug the page documents: the day it is fixed, this fails and the page changes.
@@ -43,7 +44,7 @@ def test_quickstart_block_runs(index, tmp_path):
     env = dict(os.environ, SDL_VIDEODRIVER="dummy", MPLBACKEND="Agg",
                PYTHONPATH=os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")])))
     result = subprocess.run([sys.executable, str(script)], cwd=ROOT, env=env, capture_output=True, text=True,
-                            timeout=120)
+                            timeout=600)  # the suite's limit: a slow runner is not a wrong page
     assert result.returncode == 0, f"block {index}:\n{BLOCKS[index]}\n--- stderr:\n{result.stderr[-3000:]}"
     for line in EXPECTED_OUTPUT.get(index, ()):
         assert line in result.stdout, (line, result.stdout)

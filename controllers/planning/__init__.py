@@ -9,8 +9,10 @@
 
 ``strategy`` (not re-exported here) combines them into the expert's calculate phase:
 ``strategy.make_plan(snapshot, StrategyParams, failures) -> Plan``. Obstacles are the scenario's
-typed ``CircleObstacle`` / ``PolygonObstacle`` (or shapely geometries); robot limits and the arena
-are required arguments everywhere.
+typed ``CircleObstacle`` / ``PolygonObstacle`` (or shapely geometries). Robot limits (radius,
+v_max, omega_max) are required arguments everywhere, never module defaults; the arena is required
+wherever the plan moves something (paths, approach, transport, assignment); ``proper_points`` and
+``ranked_formations`` take ``arena=None`` to mean "no walls to keep clear of".
 
 No simulator imports: shapely, numpy, networkx and heapq, plus the scenario's plain obstacle types.
 """

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import numbers
 from collections.abc import Iterable, Sequence
 from typing import Union
 
@@ -56,7 +57,8 @@ def obstacle_shape(obstacle: PlannerObstacle) -> CircleObstacle | shapely.Geomet
         center = np.asarray(obstacle.center, dtype=float)
         if center.shape != (2,) or not np.all(np.isfinite(center)):
             raise ValueError(f"obstacle center must be 2 finite numbers, got {obstacle.center!r}")
-        if not (isinstance(obstacle.radius, (int, float)) and math.isfinite(obstacle.radius) and obstacle.radius > 0):
+        if not (isinstance(obstacle.radius, numbers.Real) and not isinstance(obstacle.radius, bool)
+                and math.isfinite(obstacle.radius) and obstacle.radius > 0):
             raise ValueError(f"obstacle radius must be a finite positive number, got {obstacle.radius!r}")
         return obstacle
     if isinstance(obstacle, PolygonObstacle):

@@ -95,7 +95,7 @@ def resolve_scenario(entry: Any, *, base: Optional[os.PathLike] = None,
                                 + (f" (looked for {str(path)!r})" if base is not None else ""))
     try:
         load_scenario(path, robot_radius=robot_radius)
-    except ValueError as exc:
+    except (ValueError, OSError) as exc:  # OSError: a file that cannot be read (permissions)
         raise ScenarioSpecError(f"{name!r} is an invalid scenario: {str(exc).splitlines()[0]}") from None
     return ScenarioSpec(str(path.resolve()), path.stem, seeds)
 
