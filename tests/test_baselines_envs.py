@@ -244,6 +244,7 @@ def test_shared_vecenv_attribute_access_is_per_row():
 
 
 # ------------------------------------------------------------------ the track task
+@pytest.mark.slow
 def test_tracking_env_passes_the_pettingzoo_checks():
     parallel_api_test(make_parallel("track", scenario="random"), num_cycles=200)
     parallel_seed_test(functools.partial(make_parallel, "track", scenario="random"))

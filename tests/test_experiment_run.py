@@ -375,6 +375,7 @@ def test_resume_after_sigkill_gives_the_uninterrupted_results(tmp_path):
     assert sorted(report_links(killed)) == sorted(p.name for p in (killed / "plots").iterdir())
 
 
+@pytest.mark.slow
 def test_a_scenario_yaml_path_runs_end_to_end(tmp_path, capsys):
     """A config naming a scenario by a YAML path (relative to the config's folder): the expert on
     a copy of paper_convex gives the built-in's numbers, under the file's stem."""

@@ -463,6 +463,7 @@ def _grid_reachability(s: Scenario, cell: float = 0.05):
     return robots_reached, int(ring.sum()), int((ring & reached).sum())
 
 
+@pytest.mark.slow
 def test_random_robot_starts_reach_every_side_of_the_object(drawn):
     # A grid flood fill, independent of the generator's shapely check, on a fifth of the draws.
     for s in drawn[::5]:
