@@ -29,7 +29,7 @@ import pathlib
 
 import numpy as np
 
-from controllers.rollout import RolloutObserver, rollout
+from controllers.rollout import RolloutObserver, StepLimit, rollout
 from envs.files import atomic_save
 
 DEMO_KEYS = ("observations", "actions", "rewards", "episode_starts", "scenario_seeds", "episode_success", "episode_seeds")
@@ -57,11 +57,12 @@ def collect_demonstrations(make_env, steps: int, seed: int, noise: float = 0.0, 
     env = make_env()
     generator = getattr(env, "generator", None)  # the track task's reference generator
     demonstrator = ExpertPolicy(env) if generator is None else _SMCDemonstrator(env, generator)
-    recorder = _DemonstrationRecorder(noise, np.random.default_rng(seed), max_episode_steps)
+    recorder = _DemonstrationRecorder(noise, np.random.default_rng(seed))
+    observers = [recorder] if max_episode_steps is None else [recorder, StepLimit(max_episode_steps)]
     k = 0
     while len(recorder.observations) < steps:
         recorder.seed = seed + k
-        run = rollout(env, demonstrator, seed + k, [recorder])
+        run = rollout(env, demonstrator, seed + k, observers)
         recorder.episode_success.append(run.success)
         recorder.episode_seeds.append(seed + k)
         k += 1
@@ -92,11 +93,11 @@ class _SMCDemonstrator:
 
 class _DemonstrationRecorder(RolloutObserver):
     """The dataset rows of ``collect_demonstrations`` (``DEMO_KEYS``) as lists; executes the
-    demonstrator's action plus clipped Gaussian ``noise`` from ``rng`` (DART) and ends an episode
-    after ``max_episode_steps`` steps (None: the env's own end). Set ``seed`` before each episode."""
+    demonstrator's action plus clipped Gaussian ``noise`` from ``rng`` (DART). Set ``seed`` before
+    each episode; ``collect_demonstrations`` adds a ``StepLimit`` for ``max_episode_steps``."""
 
-    def __init__(self, noise: float, rng: np.random.Generator, max_episode_steps: int | None):
-        self.noise, self.rng, self.max_episode_steps = noise, rng, max_episode_steps
+    def __init__(self, noise: float, rng: np.random.Generator):
+        self.noise, self.rng = noise, rng
         self.seed = 0
         self.observations, self.actions, self.rewards, self.episode_starts, self.scenario_seeds = [], [], [], [], []
         self.episode_success, self.episode_seeds = [], []
@@ -117,7 +118,7 @@ class _DemonstrationRecorder(RolloutObserver):
     def on_step(self, env, actions, rewards, infos):
         self.rewards.append([rewards[a] for a in env.possible_agents])
         self._n += 1
-        return self.max_episode_steps is not None and self._n >= self.max_episode_steps
+        return False
 
 
 def save_demonstrations(data: dict, path: os.PathLike) -> None:

@@ -158,7 +158,6 @@ class ExpertPolicy:
         self._no_contact = np.zeros(3)
         self._advance = np.zeros(3)
         self._followers: list[int] = []
-        self._roles: list[int] = [0, 1, 2]
         self._plan_failures = 0
         self._object_phi0 = 0.0
         self._referenced = False
@@ -309,8 +308,7 @@ class ExpertPolicy:
             return
         self._plan_failures = 0
         self.plans.append(plan)
-        self._roles = list(plan.roles)
-        self._followers = [i for i in range(3) if self._roles[i] != 0]
+        self._followers = [i for i, role in enumerate(plan.roles) if role != 0]
         self._start("approach", snap)
 
     def _make_plan(self, snap: Snapshot) -> Plan:

@@ -325,8 +325,7 @@ class TransportEnv(ParallelEnv, EzPickle):
             "reward_contact": -w.contact * len(world.contact_pairs),
             "reward_effort": -w.effort * float((command * command).sum()) / 3.0,
         }
-        terms["reward_total"] = (terms["reward_progress"] + terms["reward_success"] + terms["reward_contact"]
-                                 + terms["reward_effort"])
+        terms["reward_total"] = sum(terms.values())  # left to right, as the terms are listed
         self._distance = distance
         truncated = self._steps >= self.max_cycles and not success
         observations = self._observations()
