@@ -49,7 +49,14 @@ class ApproachParams:
     angular_accel: float = 0.5
     """Angular acceleration of the reference [rad/s^2]."""
     object_slack: float = 0.01
-    """The object is inflated by R - object_slack [m] (followers' proper points touch it)."""
+    """Fallback inflation of the object, R - object_slack [m] (followers' proper points touch
+    it): used when a lead-in path (below) does not exist, e.g. from a start that touches the object."""
+    object_margin: float = 0.03
+    """Paths to the lead-in points keep R + object_margin [m] from the object, so that robots do
+    not rub along it (contact friction would drag it) on the way to their proper points."""
+    lead_in: float = 0.08
+    """Each path ends with a straight lead-in of this length [m] along the outward normal of the
+    object at the proper point, driven from rest to rest; > object_margin."""
     obstacle_margin: float = 0.02
     """Obstacles and walls are inflated by R + obstacle_margin [m]."""
     robot_margin: float = 0.05
@@ -68,7 +75,9 @@ class ApproachParams:
                 raise ValueError(f"ApproachParams.{name} must be > 0, got {value!r}")
         if self.cruise_fraction > 1:
             raise ValueError(f"ApproachParams.cruise_fraction must be <= 1, got {self.cruise_fraction!r}")
-        for name in ("object_slack", "obstacle_margin", "robot_margin", "check_margin"):
+        if not self.lead_in > self.object_margin:
+            raise ValueError(f"ApproachParams.lead_in ({self.lead_in!r}) must exceed object_margin ({self.object_margin!r}) [m]")
+        for name in ("object_slack", "object_margin", "lead_in", "obstacle_margin", "robot_margin", "check_margin"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0):
                 raise ValueError(f"ApproachParams.{name} must be >= 0 [m], got {value!r}")
@@ -84,16 +93,18 @@ DEFAULT_APPROACH = ApproachParams()
 def approach_space(object_vertices: Sequence[Sequence[float]] | None, obstacles: Sequence[PlannerObstacle],
                    arena: Sequence[float], robot_radius: float, resolution: float = 0.05,
                    discs: Sequence[Sequence[float]] = (), params: ApproachParams = DEFAULT_APPROACH,
-                   keep_free: Sequence[Sequence[float]] = ()) -> FreeSpace:
+                   keep_free: Sequence[Sequence[float]] = (), lead_in: bool = False) -> FreeSpace:
     """Free space of one robot's centre: obstacles and walls inflated by R + obstacle_margin, the
-    object by R - object_slack, and the robot discs of radius R at ``discs`` (other robots'
+    object by R - object_slack (R + object_margin with ``lead_in``: paths that end at a lead-in
+    point), and the robot discs of radius R at ``discs`` (other robots'
     centres [m]) by R + robot_margin, less where that would cover a point of ``keep_free`` (the
     robot's own start and goal: a proper point may lie k_min from a neighbour's); the timed
     check of :func:`plan_approach` then keeps the robots apart."""
     R = float(robot_radius)
     items: list = [(ob, R + params.obstacle_margin) for ob in obstacles]
     if object_vertices is not None:
-        items.append((shapely.Polygon(np.asarray(object_vertices, dtype=float)), R - params.object_slack))
+        inflation = R + params.object_margin if lead_in else R - params.object_slack
+        items.append((shapely.Polygon(np.asarray(object_vertices, dtype=float)), inflation))
     for d in discs:
         room = [float(np.hypot(d[0] - p[0], d[1] - p[1])) - R - DISC_SLACK for p in keep_free]
         items.append((CircleObstacle((float(d[0]), float(d[1])), R), max(min([R + params.robot_margin, *room]), 0.0)))
@@ -211,6 +222,31 @@ class ApproachPlan:
         return np.vstack([r.sample(t) for r in self.robots])
 
 
+def _approach_path(start: np.ndarray, goal: np.ndarray, body, obstacles: Sequence[PlannerObstacle],
+                   arena: Sequence[float], R: float, resolution: float, discs: list,
+                   params: ApproachParams) -> np.ndarray:
+    """(K, 2) path from ``start`` to the proper point ``goal``: a Theta* path that keeps
+    R + object_margin from the object ``body`` to the lead-in point ``lead_in`` out along the
+    object's outward normal at the goal, then the straight lead-in; where there is none (the
+    lead-in point or the start is not free), the Theta* path with the object inflated by
+    R - object_slack."""
+    vertices = body.exterior.coords[:-1]
+    fallback = approach_space(vertices, obstacles, arena, R, resolution, discs, params, keep_free=(start, goal))
+    nearest = np.array(shapely.get_coordinates(shapely.shortest_line(shapely.Point(goal), body))[1])
+    normal = goal - nearest
+    length = float(np.hypot(*normal))
+    if length > 1e-9:
+        lead = goal + params.lead_in * normal / length
+        if fallback.segment_clear(lead, goal):
+            space = approach_space(vertices, obstacles, arena, R, resolution, discs, params,
+                                   keep_free=(start, goal), lead_in=True)
+            try:
+                return np.vstack([search(space, start, lead).path, goal])
+            except NoPathError:
+                pass
+    return search(fallback, start, goal).path
+
+
 def _positions(ref: RobotReference, times: np.ndarray) -> np.ndarray:
     return np.array([ref.sample(float(t))[:2] for t in times])
 
@@ -255,6 +291,7 @@ def plan_approach(starts: np.ndarray, goals: np.ndarray, final_heading: Sequence
     if not (v_max > 0 and omega_max > 0):
         raise ValueError("v_max and omega_max must be > 0")
     R = float(robot_radius)
+    body = shapely.Polygon(np.asarray(object_vertices, dtype=float))
     step = int(round(params.wait_step / params.check_dt))
     failures = []
     for order in itertools.permutations(range(3)):
@@ -264,9 +301,7 @@ def plan_approach(starts: np.ndarray, goals: np.ndarray, final_heading: Sequence
             for rank, i in enumerate(order):
                 earlier, later = order[:rank], order[rank + 1:]
                 discs = [goals[j] for j in earlier] + [starts[j, :2] for j in later]
-                space = approach_space(object_vertices, obstacles, arena, R, resolution, discs, params,
-                                       keep_free=(starts[i, :2], goals[i]))
-                path = search(space, starts[i, :2], goals[i]).path
+                path = _approach_path(starts[i, :2], goals[i], body, obstacles, arena, R, resolution, discs, params)
                 horizon = max([refs[j].duration for j in earlier], default=0.0)
                 ref0 = unicycle_reference(path, starts[i, 2], headings[i], v_max, omega_max, 0.0, params)
                 max_wait = int(math.ceil(horizon / params.wait_step)) + 1

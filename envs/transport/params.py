@@ -46,21 +46,45 @@ class RobotParams:
     omega_max: float = 0.62
     """Angular speed limit [rad/s] (paper Section 5)."""
     traction: float = 0.8
-    """Wheel-ground Coulomb coefficient bounding the lateral no-slip impulse [-]: the wheels
-    hold sideways up to traction * m * g (59 N with the defaults), beyond which the robot
-    slides sideways. Not given by the paper (rubber on floor is 0.6-1.0)."""
+    """Wheel-ground Coulomb coefficient of the lateral no-slip constraint (Eq. 1) [-]: the
+    wheels hold sideways up to traction * m * g (59 N with the defaults), beyond which the
+    robot slides sideways. Not given by the paper (rubber on floor is 0.6-1.0)."""
     contact_friction: float = 0.5
-    """Coulomb friction between the robot body and the object, obstacles and walls [-]."""
+    """Coulomb coefficient of every contact pair [-]: robot-object, robot-robot, and robot or
+    object against obstacles and walls (the effective coefficient; the world gives every shape
+    sqrt of it, since Chipmunk multiplies the two shapes' coefficients)."""
+    no_load_speed: float = 8.0
+    """DC-motor no-load wheel speed [rad/s]: the torque a wheel can deliver falls linearly from
+    tau_max at rest to zero at this speed (back-EMF at full voltage). Not given by the paper.
+    8 rad/s puts the full-torque top speed at 0.70 m/s and the in-place yaw rate at 5.4 rad/s
+    (with the viscous loss), below 1 m/s and 2 pi rad/s, while the paper's limits (0.08 m/s,
+    0.62 rad/s, at most 1.7 rad/s at a wheel) keep at least 79 % of tau_max available."""
+    viscous_friction: float = 0.01
+    """Viscous loss of each wheel's drive train [N m s/rad]: tau_loss = c * wheel speed (bearing
+    and gearbox drag). Not given by the paper. 0.01 costs 0.8 % of tau_max at 0.08 m/s; >= 0."""
 
     def __post_init__(self) -> None:
         for field in dataclasses.fields(self):
             value = getattr(self, field.name)
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-                raise ValueError(f"RobotParams.{field.name} must be a finite positive number, got {value!r}")
+            if isinstance(value, bool) or not (isinstance(value, (int, float)) and math.isfinite(value)
+                                               and (value >= 0 if field.name == "viscous_friction" else value > 0)):
+                bound = ">= 0" if field.name == "viscous_friction" else "positive"
+                raise ValueError(f"RobotParams.{field.name} must be a finite {bound} number, got {value!r}")
         if self.radius < self.half_axle:
             raise ValueError(
                 f"RobotParams.radius ({self.radius} m) must cover the half axle ({self.half_axle} m)"
             )
+
+    @property
+    def top_speed(self) -> float:
+        """Full-torque straight-line top speed on the motor curve [m/s]: the wheel speed s where
+        tau_max (1 - s / no_load_speed) = viscous_friction s, times r."""
+        return self.wheel_radius * self.tau_max / (self.tau_max / self.no_load_speed + self.viscous_friction)
+
+    @property
+    def top_yaw_rate(self) -> float:
+        """Full opposite-torque in-place yaw rate on the motor curve [rad/s]: top_speed / b."""
+        return self.top_speed / self.half_axle
 
     @property
     def max_force(self) -> float:

@@ -59,9 +59,13 @@ class PhysicsParams:
     wall_thickness: float = 0.5
     """Thickness of the static wall boxes outside the arena border [m] (thick, so that a fast
     body cannot tunnel through in one substep)."""
-    velocity_servo_time_constant: float = 0.05
+    velocity_servo_time_constant: float = 0.015
     """Velocity action mode: time constant T of the robots' firmware PI velocity loop
     (critically damped, both poles at -1/T; see ``World.step``) [s]."""
+    velocity_servo_setpoint_weight: float = 0.55
+    """Velocity action mode: weight w of the set-point in the servo's proportional term,
+    kp (w r - y) [-]. 1 is the plain PI law, whose zero gives a 13.5 % step overshoot; smaller
+    weights trade rise time for overshoot (see docs/method.md#velocity-servo)."""
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.control_dt) and self.control_dt > 0):
@@ -72,6 +76,9 @@ class PhysicsParams:
             raise ValueError("PhysicsParams.solver_iterations must be an integer >= 1")
         if not (math.isfinite(self.collision_slop) and self.collision_slop >= 0):
             raise ValueError(f"PhysicsParams.collision_slop must be >= 0 [m], got {self.collision_slop!r}")
+        if not (math.isfinite(self.velocity_servo_setpoint_weight) and 0 <= self.velocity_servo_setpoint_weight <= 1):
+            raise ValueError("PhysicsParams.velocity_servo_setpoint_weight must be in [0, 1], "
+                             f"got {self.velocity_servo_setpoint_weight!r}")
         if not self.wall_thickness > 0:
             raise ValueError("PhysicsParams.wall_thickness must be positive")
         if not self.velocity_servo_time_constant >= self.control_dt / self.substeps:
@@ -125,80 +132,150 @@ def support_radius(vertices: np.ndarray, samples_per_axis: int = 200) -> float:
     return float(np.hypot(gx[inside] - c[0], gy[inside] - c[1]).mean())
 
 
-def _substeps(space, handles, accessors, items, servo, substeps: int, dt: float, lateral_max: float) -> None:
-    """The substep loop: wheel dynamics (Eq. 3), the firmware servo in velocity mode, the
-    traction-bounded no-slip impulse (Eq. 1), then one Chipmunk step, ``substeps`` times.
+def _substeps(space, handles, accessors, items, servo, motor, friction, substeps: int, dt: float) -> None:
+    """The substep loop, ``substeps`` times: for each robot the wheel torques (the command in
+    torque mode, the firmware servo in velocity mode) pass through the DC-motor curve and are
+    applied as the body force and torque of Eq. 3; the traction groove's anchor follows the
+    robot; the object's ground-friction limits are set on the limit surface (``friction``);
+    then one Chipmunk step solves contacts, traction and friction together.
 
-    ``accessors`` are (get_angle, get_velocity, get_angular_velocity, set_velocity,
-    set_angular_velocity, step) acting on ``handles`` and ``space``: Chipmunk's cffi functions on
-    raw pointers (the fast path) or pymunk's public API on Body/Space objects (the reference
-    path); the arithmetic is the same, so both give bitwise-identical results (tested).
+    ``accessors`` are (get_position, get_angle, get_velocity, get_angular_velocity, set_force,
+    set_torque, set_groove_anchor, get_impulse, set_max_force, step): Chipmunk's cffi functions
+    on raw pointers (the fast path) or pymunk's public API on Body/Constraint/Space objects (the
+    reference path); the arithmetic is the same, so both give bitwise-identical results
+    (tested). ``handles`` is (robots, grooves, (object, pivot, gear)) in that path's form.
 
-    Torque mode (``servo`` None): ``items`` rows are (robot, dv, dw), the constant velocity
-    increments per substep. Velocity mode: rows are (robot, v_d, w_d) and ``servo`` is
-    (kp_v, kp_w, ki_v, ki_w, tau_max, fv, fw, integrals), where ``integrals`` is the per-robot
+    Torque mode (``servo`` None): ``items`` rows are (robot, tau_1, tau_2), the commanded wheel
+    torques [N m]. Velocity mode: rows are (robot, v_d, w_d) and ``servo`` is
+    (kp_v, kp_w, ki_v, ki_w, weight, integrals), where ``integrals`` is the per-robot
     [int e_v, int e_w] list carried across control steps (updated in place).
+    ``motor`` is (1/r, b/r, tau_max, 1/no_load_speed, viscous, scale).
+
+    ``friction`` is (f_max, m_max, 1/mass, 1/moment, budget) of the object, ``budget`` the
+    joints' current [force, torque] limits (updated in place), or None when f_max is 0. The
+    limits follow the ellipsoidal limit surface (F / f_max)^2 + (M / m_max)^2 <= 1
+    (docs/method.md#ground-friction): from the last substep's speed |v|, yaw rate |omega| and
+    friction impulses (j_F, j_M), the frictionless twist s = |v| + j_F / m, r = |omega| + j_M / I.
+    If stopping it within one substep needs a wrench inside the ellipse, the object sticks (both
+    limits at their maxima). Else it slides, and the limits are the return mapping onto the
+    ellipse: the impulses Lambda with post-friction twist (s, r) - M^-1 Lambda along the
+    ellipse's normal at Lambda (maximum dissipation), found by Newton's method on the one
+    multiplier (monotone from below, a few iterations).
     """
-    get_angle, get_vel, get_w, set_vel, set_w, step = accessors
-    cos, sin = math.cos, math.sin
-    rows = [(handles[i], i, a0, a1) for i, a0, a1 in items]
+    get_pos, get_angle, get_vel, get_w, set_force, set_torque, set_anchor, get_impulse, set_max_force, step = accessors
+    robots, grooves, (obj, pivot, gear) = handles
+    cos, sin, sqrt = math.cos, math.sin, math.sqrt
+    if friction is not None:
+        f_max, m_max, inv_m, inv_i, budget = friction
+        # Impulse coordinates scaled by the ellipse's axes: u = Lambda_F / (f_max dt), w = Lambda_M / (m_max dt).
+        sf, sm = f_max * dt, m_max * dt
+        alpha, beta = inv_m * sf * sf, inv_i * sm * sm
+        inv_a2, inv_b2 = 1.0 / (alpha * alpha), 1.0 / (beta * beta)
+    rows = [(robots[i], grooves[i], i, a0, a1) for i, a0, a1 in items]
+    inv_r, b_r, tau_max, inv_w0, viscous, scale = motor
     if servo is not None:
-        kpv, kpw, kiv, kiw, tau_max, fv, fw, integrals = servo
+        kpv, kpw, kiv, kiw, weight, integrals = servo
     for _ in range(substeps):
-        for h, i, a0, a1 in rows:
+        for h, g, i, a0, a1 in rows:
             th = get_angle(h)
             vel = get_vel(h)
-            vx = vel.x
-            vy = vel.y
             w = get_w(h)
             c = cos(th)
             s = sin(th)
-            v = vx * c + vy * s
-            lat = vy * c - vx * s
+            v = vel.x * c + vel.y * s
+            # Wheel speeds [rad/s] (Eq. 2): right (v + b w) / r, left (v - b w) / r.
+            s1 = v * inv_r + w * b_r
+            s2 = v * inv_r - w * b_r
+            # DC-motor envelope: the available torque falls linearly to zero at the no-load speed.
+            hi1 = tau_max * min(1.0, 1.0 - s1 * inv_w0)
+            lo1 = -tau_max * min(1.0, 1.0 + s1 * inv_w0)
+            hi2 = tau_max * min(1.0, 1.0 - s2 * inv_w0)
+            lo2 = -tau_max * min(1.0, 1.0 + s2 * inv_w0)
             if servo is None:
-                v = v + a0
-                w = w + a1
+                t1 = a0
+                t2 = a1
+                t1 = hi1 if t1 > hi1 else lo1 if t1 < lo1 else t1
+                t2 = hi2 if t2 > hi2 else lo2 if t2 < lo2 else t2
             else:
-                # PI servo on (v, omega): u = kp e + ki int e, tau = A^-1 u (docs/method.md#velocity-servo),
-                # both wheels scaled together at the torque limit; no integration while saturated.
+                # PI servo on (v, omega) with set-point weighting (docs/method.md#velocity-servo):
+                # u = kp (weight r - y) + ki int (r - y), tau = A^-1 u, both wheels scaled together
+                # into the motor envelope; no integration while saturated (anti-windup).
                 ev = a0 - v
                 ew = a1 - w
                 acc = integrals[i]
-                t1v = kpv * ev + kiv * acc[0]
-                t1w = kpw * ew + kiw * acc[1]
+                t1v = kpv * (weight * a0 - v) + kiv * acc[0]
+                t1w = kpw * (weight * a1 - w) + kiw * acc[1]
                 t1 = t1v + t1w
                 t2 = t1v - t1w
-                peak = max(abs(t1), abs(t2))
-                if peak > tau_max:
-                    t1 *= tau_max / peak
-                    t2 *= tau_max / peak
+                k = 1.0
+                if t1 > hi1:
+                    k = hi1 / t1
+                elif t1 < lo1:
+                    k = lo1 / t1
+                if t2 > hi2:
+                    k = min(k, hi2 / t2)
+                elif t2 < lo2:
+                    k = min(k, lo2 / t2)
+                if k < 1.0:
+                    k = max(k, 0.0)
+                    t1 *= k
+                    t2 *= k
                 else:
                     acc[0] += ev * dt
                     acc[1] += ew * dt
-                v = v + (t1 + t2) * fv
-                w = w + (t1 - t2) * fw
-            if lat > lateral_max:
-                lat -= lateral_max
-            elif lat < -lateral_max:
-                lat += lateral_max
-            else:
-                lat = 0.0
-            set_vel(h, (v * c - lat * s, v * s + lat * c))
-            set_w(h, w)
+            t1 = scale * t1 - viscous * s1
+            t2 = scale * t2 - viscous * s2
+            force = (t1 + t2) * inv_r
+            set_force(h, (force * c, force * s))
+            set_torque(h, (t1 - t2) * b_r)
+            set_anchor(g, get_pos(h))
+        if friction is not None:
+            vel = get_vel(obj)
+            s = sqrt(vel.x * vel.x + vel.y * vel.y) + get_impulse(pivot) * inv_m
+            r = abs(get_w(obj)) + get_impulse(gear) * inv_i
+            S = s * sf
+            R = r * sm
+            if S * S * inv_a2 + R * R * inv_b2 <= 1.0:  # sticks: hold with the whole budget
+                fb = f_max
+                mb = m_max
+            else:  # slides: return mapping onto the ellipse, u = S / (alpha + lam), w = R / (beta + lam)
+                lam = 0.0
+                for _ in range(50):
+                    p = 1.0 / (alpha + lam)
+                    q = 1.0 / (beta + lam)
+                    u = S * p
+                    w = R * q
+                    g = u * u + w * w - 1.0
+                    if g <= 1e-12:
+                        break
+                    lam += 0.5 * g / (u * u * p + w * w * q)
+                fb = f_max * u
+                mb = m_max * w
+            if fb != budget[0]:
+                set_max_force(pivot, fb)
+                budget[0] = fb
+            if mb != budget[1]:
+                set_max_force(gear, mb)
+                budget[1] = mb
         step(space, dt)
 
 
 def _private_chipmunk() -> tuple[tuple | None, str | None]:
     """The fast path's accessors and readers (Chipmunk's cffi functions, which act on the raw
-    ``Body._body`` / ``Space._space`` pointers), or None and why they are unavailable."""
+    ``Body._body`` / ``Constraint._constraint`` / ``Space._space`` pointers), or None and why
+    they are unavailable."""
     try:
         from pymunk._chipmunk import lib
 
-        for owner, handle in ((pymunk.Space(), "_space"), (pymunk.Body(1.0, 1.0), "_body")):
+        body = pymunk.Body(1.0, 1.0)
+        for owner, handle in ((pymunk.Space(), "_space"), (body, "_body"),
+                              (pymunk.PivotJoint(body, pymunk.Body(body_type=pymunk.Body.STATIC), (0, 0)), "_constraint")):
             if not hasattr(owner, handle):
                 raise AttributeError(f"{type(owner).__name__} has no {handle!r}")
-        accessors = (lib.cpBodyGetAngle, lib.cpBodyGetVelocity, lib.cpBodyGetAngularVelocity,
-                     lib.cpBodySetVelocity, lib.cpBodySetAngularVelocity, lib.cpSpaceStep)
+        accessors = (lib.cpBodyGetPosition, lib.cpBodyGetAngle, lib.cpBodyGetVelocity,
+                     lib.cpBodyGetAngularVelocity, lib.cpBodySetForce, lib.cpBodySetTorque,
+                     lib.cpGrooveJointSetAnchorB, lib.cpConstraintGetImpulse, lib.cpConstraintSetMaxForce,
+                     lib.cpSpaceStep)
         readers = (lib.cpBodyGetPosition, lib.cpBodyGetAngle, lib.cpBodyGetVelocity,
                    lib.cpBodyGetAngularVelocity)
     except (ImportError, AttributeError) as error:
@@ -212,16 +289,25 @@ _FAST, FAST_PATH_PROBLEM = _private_chipmunk()
 ``FAST_PATH_PROBLEM``: None when the fast path is available, else why not (a sentence)."""
 
 
-def _set_velocity(body, value):
-    body.velocity = value
+def _set_force(body, value):
+    body.force = value
 
 
-def _set_angular_velocity(body, value):
-    body.angular_velocity = value
+def _set_torque(body, value):
+    body.torque = value
 
 
-_PUBLIC = (lambda body: body.angle, lambda body: body.velocity, lambda body: body.angular_velocity,
-           _set_velocity, _set_angular_velocity, lambda space, dt: space.step(dt))
+def _set_anchor(groove, value):
+    groove.anchor_b = value
+
+
+def _set_max_force(constraint, value):
+    constraint.max_force = value
+
+
+_PUBLIC = (lambda body: body.position, lambda body: body.angle, lambda body: body.velocity,
+           lambda body: body.angular_velocity, _set_force, _set_torque, _set_anchor,
+           lambda constraint: constraint.impulse, _set_max_force, lambda space, dt: space.step(dt))
 
 
 class World:
@@ -234,12 +320,22 @@ class World:
         fast: use the cffi fast path in the substep loop and ``robot_state`` (default) when
             pymunk has its private handles (else the public path, see ``FAST_PATH_PROBLEM``);
             ``False`` uses only pymunk's public API (same numbers, about 2x slower).
+        motor_scale: delivered torque per torque the motor model gives [-] (1: nominal motors;
+            domain randomization draws it to model the spread of torque constants).
     """
 
-    def __init__(self, scenario: Scenario, robot: RobotParams, physics: PhysicsParams, fast: bool = True):
+    def __init__(self, scenario: Scenario, robot: RobotParams, physics: PhysicsParams, fast: bool = True,
+                 *, motor_scale: float = 1.0):
+        if isinstance(motor_scale, bool) or not (isinstance(motor_scale, (int, float)) and math.isfinite(motor_scale)
+                                                  and motor_scale > 0):
+            raise ValueError(f"motor_scale must be a finite positive number, got {motor_scale!r}")
         self.scenario = scenario
         self.robot = robot
         self.physics = physics
+        self.motor_scale = float(motor_scale)
+        self._shape_friction = math.sqrt(robot.contact_friction)
+        """Every shape's pymunk friction: Chipmunk multiplies the two shapes' coefficients, so
+        sqrt(mu) on every shape makes every contact pair's coefficient ``contact_friction``."""
         self.fast = bool(fast) and _FAST is not None
         """Whether this world runs the fast path (False when asked not to or unavailable)."""
         space = pymunk.Space()
@@ -266,7 +362,7 @@ class World:
         for box in boxes:
             shape = pymunk.Poly(self.space.static_body, box)
             shape.collision_type = WALL
-            shape.friction = 1.0
+            shape.friction = self._shape_friction
             self.space.add(shape)
 
     def _add_obstacles(self) -> None:
@@ -278,7 +374,7 @@ class World:
                           for piece in convex_pieces(np.array(obstacle.vertices))]
             for shape in shapes:
                 shape.collision_type = OBSTACLE
-                shape.friction = 1.0
+                shape.friction = self._shape_friction
                 self.space.add(shape)
 
     def _add_object(self) -> None:
@@ -301,36 +397,59 @@ class World:
         for piece in pieces:
             shape = pymunk.Poly(body, [tuple(q) for q in piece])
             shape.collision_type = OBJECT
-            shape.friction = self.robot.contact_friction
+            shape.friction = self._shape_friction
             self.space.add(shape)
             self.object_shapes.append(shape)
+        # Ground friction (docs/method.md#ground-friction): a velocity-level pivot at the centroid
+        # (translation) and a gear (rotation) to the ground, max_bias 0, whose force and torque
+        # limits share one limit surface; ``_substeps`` sets them every substep.
         friction_force = sc.object_friction * sc.object_mass * GRAVITY
         self.object_support_radius = support_radius(local)
+        self.object_friction_limits = (friction_force, friction_force * self.object_support_radius)
+        """(f_max [N], m_max [N m]): the ground friction's force limit mu m g in pure translation
+        and its torque limit mu m g rho in pure rotation, the axes of the limit-surface ellipse."""
         pivot = pymunk.PivotJoint(self.space.static_body, body, (0.0, 0.0), (0.0, 0.0))
         pivot.max_bias = 0.0
         pivot.max_force = friction_force
         gear = pymunk.GearJoint(self.space.static_body, body, 0.0, 1.0)
         gear.max_bias = 0.0
-        gear.max_force = friction_force * self.object_support_radius
+        gear.max_force = self.object_friction_limits[1]
         self.space.add(pivot, gear)
         self.object_body = body
         self.object_local_vertices = local
+        self.object_friction_joints = (pivot, gear)
+        """The ground-friction constraints (pymunk ``PivotJoint``, ``GearJoint``)."""
+        self._friction_budget = [pivot.max_force, gear.max_force]
 
     def _add_robots(self) -> None:
         rp = self.robot
         self.robot_bodies = []
         self.robot_shapes = []
+        self.traction_grooves = []
         for x, y, theta in self.scenario.robots:
             body = pymunk.Body(rp.mass, rp.inertia)
             body.position = (x, y)
             body.angle = theta
             shape = pymunk.Circle(body, rp.radius)
             shape.collision_type = ROBOT
-            shape.friction = rp.contact_friction
-            self.space.add(body, shape)
+            shape.friction = self._shape_friction
+            # Traction (Eq. 1): a groove along the heading through the axle centre, pinned to the
+            # ground at the robot's position (the pin moves with the robot every substep), so the
+            # solver cancels lateral velocity together with the contacts, up to traction m g.
+            groove = pymunk.GrooveJoint(body, self.space.static_body, (-1.0, 0.0), (1.0, 0.0), (x, y))
+            groove.max_bias = 0.0
+            groove.max_force = rp.traction * rp.mass * GRAVITY
+            self.space.add(body, shape, groove)
             self.robot_bodies.append(body)
             self.robot_shapes.append(shape)
-        self._robot_ptrs = [b._body for b in self.robot_bodies] if self.fast else None
+            self.traction_grooves.append(groove)
+        pivot, gear = self.object_friction_joints
+        if self.fast:
+            self._handles = ([b._body for b in self.robot_bodies], [g._constraint for g in self.traction_grooves],
+                             (self.object_body._body, pivot._constraint, gear._constraint))
+        else:
+            self._handles = (self.robot_bodies, self.traction_grooves, (self.object_body, pivot, gear))
+        self._robot_ptrs = self._handles[0] if self.fast else None
         self._servo_integrals = [[0.0, 0.0] for _ in self.robot_bodies]
         self._robot_index = {shape: i for i, shape in enumerate(self.robot_shapes)}
 
@@ -382,40 +501,45 @@ class World:
         """Advance one control period with a zero-order-hold command for each robot.
 
         Args:
-            command: (3, 2) float array. Torque mode (``velocity_mode=False``): wheel torques
-                (tau_1 right, tau_2 left) [N m], already within +-tau_max. Velocity mode:
+            command: (3, 2) float array. Torque mode (``velocity_mode=False``): commanded wheel
+                torques (tau_1 right, tau_2 left) [N m], already within +-tau_max. Velocity mode:
                 body-velocity set-points (v [m/s], omega [rad/s]), realised by the robot's
-                firmware servo: every substep a PI law u = (2/T) e + (1/T^2) int e on the
-                velocity error e (critically damped, time constant T =
-                ``PhysicsParams.velocity_servo_time_constant``; the integral removes the
-                steady-state lag under load, such as pushing the object) is mapped to wheel
-                torques through tau = A^-1 u (docs/method.md#velocity-servo); both torques are scaled down
-                together if either exceeds tau_max (keeping the commanded curvature), and the
-                integral is frozen while saturated (anti-windup).
+                firmware servo: every substep a PI law u = kp (w r - y) + ki int (r - y) on the
+                velocity y = (v, omega) with set-point r (kp = 2/T, ki = 1/T^2: critically
+                damped for dV/dt = u, T = ``PhysicsParams.velocity_servo_time_constant``;
+                w = ``velocity_servo_setpoint_weight``; the integral removes the steady-state
+                lag under load, such as pushing the object) is mapped to wheel torques through
+                tau = A^-1 u (docs/method.md#velocity-servo); both torques are scaled down
+                together into the motor envelope if either leaves it (keeping the commanded
+                curvature), and the integral is frozen while saturated (anti-windup).
             velocity_mode: selects the meaning of ``command``.
+
+        Either way the torques pass through the DC-motor model of ``RobotParams``: the torque a
+        wheel turning at s [rad/s] can deliver is tau_max min(1, 1 -+ s / no_load_speed) (less
+        in the direction it turns), less the viscous loss ``viscous_friction`` s, times
+        ``motor_scale`` before the loss.
         """
         rp = self.robot
         dt = self.physics.substep_dt
         r, b, m, inertia = rp.wheel_radius, rp.half_axle, rp.mass, rp.inertia
-        lateral_max = rp.traction * GRAVITY * dt  # largest lateral velocity change per substep
         cmd = np.asarray(command, dtype=float).tolist()
+        items = [(i, a0, a1) for i, (a0, a1) in enumerate(cmd)]
         if velocity_mode:
-            # Firmware PI servo: u = kp e + ki int e with kp = 2/T, ki = 1/T^2 (critically damped
-            # for dV/dt = u, both closed-loop poles at -1/T); tau = A^-1 u = r [[m/2, I/2b], [m/2, -I/2b]] u.
+            # kp = 2/T, ki = 1/T^2; tau = A^-1 u = r [[m/2, I/2b], [m/2, -I/2b]] u.
             T = self.physics.velocity_servo_time_constant
             kp, ki = 2.0 / T, 1.0 / T**2
             hv, hw = 0.5 * r * m, 0.5 * r * inertia / b
-            items = [(i, vd, wd) for i, (vd, wd) in enumerate(cmd)]
-            servo = (hv * kp, hw * kp, hv * ki, hw * ki, rp.tau_max, dt / (r * m), b * dt / (r * inertia),
+            servo = (hv * kp, hw * kp, hv * ki, hw * ki, self.physics.velocity_servo_setpoint_weight,
                      self._servo_integrals)
         else:
-            # Eq. 3 with C = 0: constant velocity increments per substep over the control period.
-            items = [(i, (t1 + t2) / (r * m) * dt, b * (t1 - t2) / (r * inertia) * dt) for i, (t1, t2) in enumerate(cmd)]
             servo = None
-        if self.fast:
-            _substeps(self.space._space, self._robot_ptrs, _FAST[0], items, servo, self.physics.substeps, dt, lateral_max)
-        else:
-            _substeps(self.space, self.robot_bodies, _PUBLIC, items, servo, self.physics.substeps, dt, lateral_max)
+        motor = (1.0 / r, b / r, rp.tau_max, 1.0 / rp.no_load_speed, rp.viscous_friction, self.motor_scale)
+        f_max, m_max = self.object_friction_limits
+        body = self.object_body
+        friction = (f_max, m_max, 1.0 / body.mass, 1.0 / body.moment, self._friction_budget) if f_max > 0 else None
+        accessors = _FAST[0] if self.fast else _PUBLIC
+        space = self.space._space if self.fast else self.space
+        _substeps(space, self._handles, accessors, items, servo, motor, friction, self.physics.substeps, dt)
 
     # ------------------------------------------------------------------ reading
     def robot_state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
