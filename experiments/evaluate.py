@@ -6,6 +6,8 @@
         --episodes 20 --seed 0 --out r.json
     python -m experiments.evaluate --model my_sb3_model.zip [--task transport] [--wrapper central] \\
         [--action-mode torque] [--max-steps 500] --out r.json
+    python -m experiments.evaluate --policy expert --scenario random --episodes 50 \\
+        --randomization default --out dr.json
 
 Episode i is reset with seed ``--seed + i`` (with ``--scenario random`` that draws scenario i).
 Every policy goes through the project's one episode loop (``controllers.rollout``) and answers
@@ -29,7 +31,12 @@ The JSON written to ``--out`` (all times in seconds, lengths in metres):
   the end);
 * ``policy``, ``scenario``, ``action_mode``, ``seed``, ``command``, ``model`` (the ``--model``
   path or null) and ``task`` (a learned model's training task, ``transport`` or ``track``;
-  null for expert and random).
+  null for expert and random);
+* with ``--randomization NAME`` only (domain randomization, a preset of
+  ``envs.transport.randomization.RANDOMIZATION_PRESETS``: ``default``): ``randomization`` (the
+  name) at the top, and per episode ``randomization``, the episode's drawn true values (the
+  env's ``snapshot().randomization``: object_mass, object_friction, ..., a dict of floats).
+  Without it neither key is written (the JSON is as before).
 
 Learned policies (``ppo``, ``a2c``, ``sac``, ``td3``, ``ddpg``, ``bc``, ``bc_ppo``) need
 ``--model``, a .zip (``baselines.policies.LearnedPolicy``):
@@ -74,6 +81,7 @@ from baselines.train import WRAPPERS
 from envs import transport_v0
 from envs.files import progress_bar
 from envs.transport.env import ACTION_MODES
+from envs.transport.randomization import RANDOMIZATION_PRESETS
 from envs.transport.scenario_spec import ScenarioSpecError, resolve_scenario
 
 FIXED_POLICIES = ("expert", "random")
@@ -118,7 +126,8 @@ def make_policy(name: str | None, env, seed: int, model: pathlib.Path | None, ta
 
 
 def run_episode(env, policy, seed: int, frames: list | None = None, frame_every: int = 10,
-                trajectory: dict | None = None, max_steps: int | None = None) -> dict:
+                trajectory: dict | None = None, max_steps: int | None = None,
+                randomization: bool = False) -> dict:
     """One episode reset with ``seed`` (``controllers.rollout.rollout``: a policy with its own
     generator is reseeded with ``seed`` too, so each episode is reproducible on its own); returns
     its metrics (see the module docstring). With ``frames``, every ``frame_every``-th rendered
@@ -128,7 +137,8 @@ def run_episode(env, policy, seed: int, frames: list | None = None, frame_every:
     the reset, and ``tracking_errors`` (K, 3) [m] (the policy's ``reference_errors``: per step
     with a planner reference, approach and transport, the robots' position errors to it, 0.1 s
     apart while the reference runs; (0, 3) for policies with none). With ``max_steps``, the
-    episode ends after that many steps (``controllers.rollout.StepLimit``)."""
+    episode ends after that many steps (``controllers.rollout.StepLimit``). With
+    ``randomization``, the metrics add the episode's drawn values (``Snapshot.randomization``)."""
     observers = [] if max_steps is None else [StepLimit(max_steps)]
     if frames is not None:
         observers += [RenderText(policy), FrameRecorder(frames, frame_every)]
@@ -148,6 +158,7 @@ def run_episode(env, policy, seed: int, frames: list | None = None, frame_every:
     errors = np.asarray(errors) if tracked else None
     ref_errors = np.asarray(ref_errors) if ref_errors else None
     sc = env.unwrapped.scenario
+    drawn = {"randomization": dict(start.randomization)} if randomization else {}
     return {
         "seed": seed,
         "scenario": sc.name,
@@ -165,6 +176,7 @@ def run_episode(env, policy, seed: int, frames: list | None = None, frame_every:
         "mean_control_ms": 1e3 * sum(run.predict_s) / max(steps, 1),
         "replans": getattr(policy, "replans", None),
         "phase": getattr(policy, "phase", None),
+        **drawn,
     }
 
 
@@ -189,13 +201,14 @@ def summarise(per_episode: list[dict]) -> dict:
 def evaluate(policy_name: str | None, scenario: str, episodes: int, seed: int, action_mode: str | None = "torque",
              render: pathlib.Path | None = None, model: pathlib.Path | None = None, progress: bool = True,
              trajectory: dict | None = None, task: str | None = None, wrapper: str | None = None,
-             max_steps: int | None = None) -> dict:
+             max_steps: int | None = None, randomization: str | None = None) -> dict:
     """Run ``episodes`` episodes and return the results dict (see the module docstring). With
     ``trajectory`` (a dict), the first episode's trajectory is recorded into it (``run_episode``).
     ``policy_name`` None (with ``model``): the model's own algorithm. ``action_mode`` None: the
     model's config.yml's, else torque. ``task``/``wrapper``: a learned model's (see
     ``make_policy``). ``max_steps``: end each episode after that many steps (default: at the
-    env's end)."""
+    env's end). ``randomization``: None (off) or a preset name of ``RANDOMIZATION_PRESETS``
+    (the env's domain randomization)."""
     if policy_name is None and model is None:
         raise UsageError("the following arguments are required: --policy (or --model, whose algorithm it reads)")
     if policy_name is not None and policy_name not in POLICIES:
@@ -212,6 +225,8 @@ def evaluate(policy_name: str | None, scenario: str, episodes: int, seed: int, a
         raise UsageError(f"--max-steps must be >= 1, got {max_steps}")
     if render is not None and render.suffix.lower() != ".gif":
         raise UsageError(f"--render must be a .gif path, got {str(render)!r}")
+    if randomization is not None and randomization not in RANDOMIZATION_PRESETS:
+        raise UsageError(f"--randomization must be one of {', '.join(RANDOMIZATION_PRESETS)}, got {randomization!r}")
     try:
         spec = resolve_scenario(scenario)
     except ScenarioSpecError as exc:
@@ -219,7 +234,7 @@ def evaluate(policy_name: str | None, scenario: str, episodes: int, seed: int, a
     if action_mode is None:
         action_mode = _model_action_mode(model)
     env = transport_v0.parallel_env(scenario=spec.spec, action_mode=action_mode,
-                                    render_mode="rgb_array" if render else None)
+                                    render_mode="rgb_array" if render else None, randomization=randomization)
     policy = make_policy(policy_name, env, seed, model, task, wrapper)
     if policy_name is None:
         policy_name = policy.config.algo
@@ -228,7 +243,7 @@ def evaluate(policy_name: str | None, scenario: str, episodes: int, seed: int, a
     for i in range(episodes):
         frames = [] if (render and i == 0) else None
         per_episode.append(run_episode(env, policy, seed + i, frames, trajectory=trajectory if i == 0 else None,
-                                       max_steps=max_steps))
+                                       max_steps=max_steps, randomization=randomization is not None))
         if frames is not None:
             import imageio.v3 as iio
 
@@ -240,6 +255,8 @@ def evaluate(policy_name: str | None, scenario: str, episodes: int, seed: int, a
     results = {"policy": policy_name, "scenario": scenario, "action_mode": action_mode, "seed": seed,
                "model": None if model is None else str(model),
                "task": getattr(getattr(policy, "config", None), "task", None)}
+    if randomization is not None:
+        results["randomization"] = randomization
     results.update(summarise(per_episode))
     results["per_episode"] = per_episode
     return results
@@ -294,6 +311,8 @@ def main(argv=None) -> int:
     parser.add_argument("--wrapper", default=None, choices=WRAPPERS,
                         help="a --model's wrapper: checked against its config.yml, or given for a plain zip (default central)")
     parser.add_argument("--max-steps", type=int, default=None, help="end each episode after this many control steps")
+    parser.add_argument("--randomization", default=None, choices=tuple(RANDOMIZATION_PRESETS),
+                        help="domain randomization preset (default: off); see docs/method.md#domain-randomization")
     parser.add_argument("--quiet", action="store_true", help="no progress bar and no table")
     try:
         args = parser.parse_args(argv)
@@ -309,7 +328,7 @@ def main(argv=None) -> int:
             raise UsageError(f"--out {str(args.out)!r}: cannot create its folder ({exc.strerror})") from None
         results = evaluate(args.policy, args.scenario, args.episodes, args.seed, args.action_mode, args.render,
                            args.model, progress=not args.quiet, task=args.task, wrapper=args.wrapper,
-                           max_steps=args.max_steps)
+                           max_steps=args.max_steps, randomization=args.randomization)
     except UsageError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

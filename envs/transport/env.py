@@ -16,6 +16,14 @@ from .angles import wrap_angle
 from .observation import ObservationParams, RangeSensor, agent_layout, perimeter_points, state_layout
 from .params import PAPER_ROBOT, RobotParams
 from .generator import DEFAULT_RANDOM_PARAMS, RandomScenarioParams, random_scenario
+from .randomization import (
+    Randomization,
+    derived_generator,
+    draw_physics,
+    nominal_physics,
+    randomization_generator,
+    resolve_randomization,
+)
 from .scenario import Scenario, load_scenario
 from .snapshot import Snapshot, frozen_array
 from .world import PhysicsParams, World
@@ -142,7 +150,11 @@ class TransportEnv(ParallelEnv, EzPickle):
     ## Privileged access
     ``env.unwrapped.snapshot()`` returns a read-only ``Snapshot`` of world-frame robot poses and
     velocities, the object's pose, velocity and vertices, obstacles, arena, goal, robot
-    parameters and time: the one interface scripted policies (the expert) use.
+    parameters and time: the one interface scripted policies (the expert) use. Its
+    ``object_mass``, ``object_friction`` and ``robot_params`` are always the NOMINAL values (the
+    scenario's and the ``robot`` argument's: what a real system knows); the episode's true
+    values are in ``snapshot().randomization`` (a dict of floats, see ``randomization`` below).
+    Snapshot and ``state()`` carry no observation noise.
 
     ## Arguments
     ```python
@@ -168,18 +180,40 @@ class TransportEnv(ParallelEnv, EzPickle):
       the time, the ``render_text`` lines and a legend overlaid).
     * ``max_cycles``: truncation step count.
     * ``robot``, ``physics``, ``observation``, ``reward``: parameter dataclasses.
+    * ``randomization``: domain randomization (``envs.transport.randomization``,
+      docs/method.md#domain-randomization). ``None`` (default): off, the nominal physics, bit
+      for bit as without the argument. ``"default"`` (``DEFAULT_RANDOMIZATION``) or a
+      ``Randomization``: every reset draws the episode's object mass and ground friction
+      (scales of the scenario's), contact friction, robot mass and inertia (scales of
+      ``robot``'s), motor strength (delivered / commanded torque) and the stds of actuation
+      noise (Gaussian on the normalised action, then clipped to [-1, 1]; the effort reward
+      counts the policy's action, not the noisy one) and observation noise (Gaussian on every
+      observation entry but the role one-hot and the time fraction, then clipped to the Box).
+      The drawn values are ``snapshot().randomization``, never in ``infos``. Another string
+      raises ``ValueError`` naming the accepted ones, another type ``TypeError``.
     Unknown keyword arguments raise ``TypeError``.
 
     ## Seeding
-    All randomness comes from ``self.np_random``, seeded by ``reset(seed=...)``. The same seed
+    The scenarios come from ``self.np_random``, seeded by ``reset(seed=...)``. The same seed
     and actions give bitwise-identical observations and rewards. Pickling (EzPickle) stores the
     constructor arguments: an unpickled env is a fresh env, identical after the same reset.
+    Domain randomization draws from a separate generator, so it never shifts the scenario
+    stream (``scenario="random"`` gives the same scenarios for a seed with it on or off):
+    ``reset(seed=s)`` makes it ``np.random.default_rng([s, RANDOMIZATION_STREAM])``
+    (``envs.transport.randomization.randomization_generator``); a reset without a seed
+    continues it; an env never seeded derives it once, at its first reset, from a copy of
+    ``np_random`` (which therefore gives the numbers it would give without randomization).
+    Each reset draws the episode's eight values from it, then one 63-bit integer that seeds the
+    episode's noise generator (the per-step actuation and observation noise): so the values of
+    later unseeded episodes do not depend on how long earlier ones ran.
 
     ## Version History
     * v0: initial release.
     * v0 (infos flattened): ``infos[a]["reward_terms"]`` (a nested dict) became the flat
       ``reward_progress`` ... ``reward_total`` entries; rewards, observations and dynamics are
       unchanged, so the version number was kept.
+    * v0 (domain randomization): the optional ``randomization`` argument and
+      ``Snapshot.randomization``; off by default, with everything else unchanged bit for bit.
     """
 
     metadata = {
@@ -200,10 +234,11 @@ class TransportEnv(ParallelEnv, EzPickle):
         observation: ObservationParams = ObservationParams(),
         reward: RewardWeights = RewardWeights(),
         generator: RandomScenarioParams | None = None,
+        randomization: str | Randomization | None = None,
     ):
         EzPickle.__init__(self, scenario=scenario, action_mode=action_mode, render_mode=render_mode,
                           max_cycles=max_cycles, robot=robot, physics=physics, observation=observation,
-                          reward=reward, generator=generator)
+                          reward=reward, generator=generator, randomization=randomization)
         if action_mode not in ACTION_MODES:
             raise ValueError(f"action_mode must be one of {ACTION_MODES}, got {action_mode!r}")
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -232,6 +267,11 @@ class TransportEnv(ParallelEnv, EzPickle):
         self.generator_params = generator if generator is not None else DEFAULT_RANDOM_PARAMS
         """The random generator's params (``DEFAULT_RANDOM_PARAMS`` unless given); used only for
         ``scenario="random"``."""
+        self.randomization = resolve_randomization(randomization)
+        """The domain randomization ranges (a ``Randomization``, the preset's for a name), or
+        None when off."""
+        self._randomization_rng: np.random.Generator | None = None
+        self._noise_rng: np.random.Generator | None = None
         # A fixed scenario is loaded (and validated) once, here.
         self._fixed_scenario = None if self.random_scenarios else load_scenario(scenario, robot_radius=robot.radius)
         self.possible_agents = list(AGENTS)
@@ -277,10 +317,23 @@ class TransportEnv(ParallelEnv, EzPickle):
     def reset(self, seed: int | None = None, options: dict | None = None):
         if seed is not None:
             self._np_random, _ = seeding.np_random(seed)
+            if self.randomization is not None:
+                self._randomization_rng = randomization_generator(seed)
+        if self.randomization is not None and self._randomization_rng is None:  # never seeded
+            self._randomization_rng = derived_generator(self.np_random)
         scenario = random_scenario(self.np_random, robot_radius=self.robot.radius, params=self.generator_params) \
             if self.random_scenarios else self._fixed_scenario
         self.scenario = scenario
-        self.world = World(scenario, self.robot, self.physics)
+        truth = nominal_physics(scenario, self.robot)
+        if self.randomization is None:
+            self.world = World(scenario, self.robot, self.physics)
+        else:
+            truth = draw_physics(self.randomization, self._randomization_rng, truth)
+            self._noise_rng = np.random.default_rng(int(self._randomization_rng.integers(2**63)))
+            self.world = World(truth.scenario(scenario), truth.robot(self.robot), self.physics,
+                               motor_scale=truth.motor_scale)
+        self._truth = truth
+        self._truth_dict = truth.as_dict()
         self._goal = np.array(scenario.goal, dtype=float)
         self._sensor = RangeSensor(scenario, self.robot.radius, self.obs_params)
         self._shape_local = perimeter_points(self.world.object_local_vertices, self.obs_params.n_shape_points)
@@ -313,7 +366,11 @@ class TransportEnv(ParallelEnv, EzPickle):
             raise RuntimeError("step() called after the episode ended (all agents are done): call env.reset()")
         command = self._validate_actions(actions)
         world = self.world
-        world.step(command * self._action_scale, velocity_mode=self.action_mode == "velocity")
+        applied = command
+        if self._truth.actuation_noise_std > 0.0:
+            noise = self._truth.actuation_noise_std * self._noise_rng.standard_normal((3, 2))
+            applied = np.clip(command + noise, -1.0, 1.0)
+        world.step(applied * self._action_scale, velocity_mode=self.action_mode == "velocity")
         self._steps += 1
         self._read_world()
         distance = self._goal_distance()
@@ -436,6 +493,9 @@ class TransportEnv(ParallelEnv, EzPickle):
         out[:, o["ranges"]] = self._sensor.read(poses)
         out[:, -1] = min(self._steps / self.max_cycles, 1.0)
         obs = out.astype(np.float32)
+        if self._truth.observation_noise_std > 0.0:
+            noisy = self._noisy_entries
+            obs[:, noisy] += self._truth.observation_noise_std * self._noise_rng.standard_normal((3, noisy.size))
         np.clip(obs, self._obs_space.low, self._obs_space.high, out=obs)
         return {"robot_0": obs[0], "robot_1": obs[1], "robot_2": obs[2]}
 
@@ -455,6 +515,9 @@ class TransportEnv(ParallelEnv, EzPickle):
         }
         self._obs_buf = np.empty((3, L.size))
         self._obs_buf[:, L["role"]] = np.eye(3)
+        exact = set(range(L.size)[L["role"]]) | set(range(L.size)[L["time_fraction"]])
+        self._noisy_entries = np.array([k for k in range(L.size) if k not in exact])
+        """Observation entries that get observation noise: all but the role one-hot and the time."""
         self._others = (np.arange(3)[:, None] + np.array([1, 2])) % 3
         self._rows = np.arange(3)[:, None]
 
@@ -490,6 +553,7 @@ class TransportEnv(ParallelEnv, EzPickle):
             object_mass=sc.object_mass, object_friction=sc.object_friction, obstacles=sc.obstacles,
             arena=sc.arena, goal=frozen_array(self._goal), goal_tolerance=sc.goal_tolerance,
             robot_params=self.robot, collisions=self.world.collision_count,
+            randomization=dict(self._truth_dict),
         )
 
     # ------------------------------------------------------------------ rendering

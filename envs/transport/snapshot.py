@@ -3,6 +3,12 @@
 ``env.unwrapped.snapshot()`` returns a ``Snapshot``. It is the one interface through which a
 scripted policy may read the world: it never exposes pymunk objects, and its arrays are
 read-only copies, so nothing a policy does to it can change the simulation.
+
+Nominal and true parameters: ``object_mass``, ``object_friction`` and ``robot_params`` are the
+NOMINAL values (the scenario's and the env's ``robot`` argument), what a real system knows.
+Under domain randomization (``parallel_env(randomization=...)``) the world simulates other,
+drawn values; they are in ``randomization`` only, for logging and analysis, and a controller
+that is meant to cope with model error must not read them.
 """
 
 from __future__ import annotations
@@ -45,9 +51,10 @@ class Snapshot:
     object_vertices: np.ndarray
     """(N, 2) the object's corners now, world frame, counter-clockwise."""
     object_mass: float
-    """[kg]."""
+    """Nominal object mass [kg] (the scenario's; the true one is ``randomization["object_mass"]``)."""
     object_friction: float
-    """Object-ground Coulomb coefficient [-]."""
+    """Nominal object-ground Coulomb coefficient [-] (the true one is
+    ``randomization["object_friction"]``)."""
     obstacles: tuple[Obstacle, ...]
     """Static obstacles (``CircleObstacle`` / ``PolygonObstacle``), world frame; the planner
     (``controllers.planning``) takes them as they are."""
@@ -58,9 +65,16 @@ class Snapshot:
     goal_tolerance: float
     """Success radius [m]."""
     robot_params: RobotParams
-    """Robot physical parameters and limits."""
+    """Nominal robot physical parameters and limits (the env's ``robot`` argument)."""
     collisions: int
     """New robot/object contacts with obstacles or walls since reset."""
+    randomization: dict
+    """The episode's true physical values, a plain dict of floats (a fresh copy per snapshot),
+    ``envs.transport.randomization.EpisodePhysics``'s fields: ``object_mass`` [kg],
+    ``object_friction`` [-], ``contact_friction`` [-], ``robot_mass`` [kg], ``robot_inertia``
+    [kg m^2], ``motor_scale`` [-] (delivered / commanded torque), ``actuation_noise_std``
+    [action units], ``observation_noise_std`` [observation units]. With randomization off, the
+    nominal values (motor_scale 1, noise 0). Never in ``infos``."""
 
 
 def frozen_array(values, dtype=float) -> np.ndarray:

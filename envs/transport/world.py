@@ -234,9 +234,18 @@ class World:
         fast: use the cffi fast path in the substep loop and ``robot_state`` (default) when
             pymunk has its private handles (else the public path, see ``FAST_PATH_PROBLEM``);
             ``False`` uses only pymunk's public API (same numbers, about 2x slower).
+        motor_scale: delivered / commanded wheel torque [-], finite > 0 (domain randomization's
+            motor strength, ``envs.transport.randomization``): torque mode delivers
+            motor_scale x the command, velocity mode motor_scale x the servo's torque.
     """
 
-    def __init__(self, scenario: Scenario, robot: RobotParams, physics: PhysicsParams, fast: bool = True):
+    def __init__(self, scenario: Scenario, robot: RobotParams, physics: PhysicsParams, fast: bool = True,
+                 motor_scale: float = 1.0):
+        if isinstance(motor_scale, bool) or not (isinstance(motor_scale, (int, float)) and math.isfinite(motor_scale)
+                                                 and motor_scale > 0):
+            raise ValueError(f"World motor_scale must be a finite number > 0, got {motor_scale!r}")
+        self.motor_scale = float(motor_scale)
+        """Delivered / commanded wheel torque [-]."""
         self.scenario = scenario
         self.robot = robot
         self.physics = physics
@@ -406,11 +415,15 @@ class World:
             kp, ki = 2.0 / T, 1.0 / T**2
             hv, hw = 0.5 * r * m, 0.5 * r * inertia / b
             items = [(i, vd, wd) for i, (vd, wd) in enumerate(cmd)]
-            servo = (hv * kp, hw * kp, hv * ki, hw * ki, rp.tau_max, dt / (r * m), b * dt / (r * inertia),
+            k = self.motor_scale  # delivered torque = k x the servo's torque
+            servo = (hv * kp, hw * kp, hv * ki, hw * ki, rp.tau_max, k * dt / (r * m), k * b * dt / (r * inertia),
                      self._servo_integrals)
         else:
-            # Eq. 3 with C = 0: constant velocity increments per substep over the control period.
-            items = [(i, (t1 + t2) / (r * m) * dt, b * (t1 - t2) / (r * inertia) * dt) for i, (t1, t2) in enumerate(cmd)]
+            # Eq. 3 with C = 0: constant velocity increments per substep over the control period,
+            # of the delivered torques k tau (k = motor_scale).
+            k = self.motor_scale
+            items = [(i, k * (t1 + t2) / (r * m) * dt, b * (k * (t1 - t2)) / (r * inertia) * dt)
+                     for i, (t1, t2) in enumerate(cmd)]
             servo = None
         if self.fast:
             _substeps(self.space._space, self._robot_ptrs, _FAST[0], items, servo, self.physics.substeps, dt, lateral_max)
