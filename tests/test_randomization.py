@@ -60,7 +60,8 @@ def test_default_preset_spans_the_documented_ranges():
 
 @pytest.mark.parametrize("field", FIELDS)
 @pytest.mark.parametrize("bad", [(1.2, 1.1), (math.nan, 1.0), (1.0, math.inf), (True, 1.0), (1.0,), (0.5, 1.0, 2.0),
-                                 "ab", 1.0, None, ("0.5", 1.0), (-0.1, 0.1)])
+                                 "ab", 1.0, None, ("0.5", 1.0), (-0.1, 0.1), {1.0, 2.0},
+                                 {"low": 1.0, "high": 2.0}, np.array([[1.0, 2.0]])])
 def test_bad_fields_raise_naming_the_field(field, bad):
     with pytest.raises(ValueError, match=rf"Randomization\.{field} must be a \(low, high\) pair"):
         Randomization(**{field: bad})
@@ -397,3 +398,18 @@ def test_evaluate_rejects_an_unknown_preset(tmp_path, capsys):
     assert code == 2 and err.count("\n") == 1 and "--randomization" in err and "'default'" in err
     with pytest.raises(evaluate.UsageError, match="--randomization must be one of default, got 'heavy'"):
         evaluate.evaluate("random", "paper_convex", 1, 0, randomization="heavy")
+
+
+def test_docs_table_shows_the_default_ranges():
+    """docs/method.md#domain-randomization lists DEFAULT_RANDOMIZATION's ranges, in field order."""
+    import pathlib
+
+    text = (pathlib.Path(__file__).parents[1] / "docs" / "method.md").read_text()
+    section = text.split('<a id="domain-randomization"></a>', 1)[1].split("- **Nominal", 1)[0]
+    rows = [line.split("|")[2].strip() for line in section.splitlines() if line.startswith("| ") and "---" not in line][1:]
+    expected = []
+    for name in FIELDS:
+        low, high = getattr(DEFAULT_RANDOMIZATION, name)
+        scale = name.endswith("_scale") and name != "motor_scale"
+        expected.append(f"{'×' if scale else ''}{low:g}-{high:g}")
+    assert rows == expected

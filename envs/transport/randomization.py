@@ -88,14 +88,13 @@ class Randomization:
             value = getattr(self, field.name)
             noise = field.name.endswith("_noise_std")
             try:
-                ok = len(value) == 2 and not isinstance(value, (str, bytes))
+                pair = tuple(value) if not isinstance(value, (str, bytes, dict, set, frozenset)) else ()
             except TypeError:
-                ok = False
+                pair = ()
+            ok = len(pair) == 2 and all(isinstance(v, (int, float, np.integer, np.floating))
+                                        and not isinstance(v, (bool, np.bool_)) and math.isfinite(v) for v in pair)
             if ok:
-                ok = all(isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, (bool, np.bool_))
-                         and math.isfinite(v) for v in value)
-            if ok:
-                low, high = float(value[0]), float(value[1])
+                low, high = float(pair[0]), float(pair[1])
                 ok = (0.0 <= low if noise else 0.0 < low) and low <= high
             if not ok:
                 bound = "0 <= low <= high" if noise else "0 < low <= high"
