@@ -322,10 +322,13 @@ class World:
             ``False`` uses only pymunk's public API (same numbers, about 2x slower).
         motor_scale: delivered torque per torque the motor model gives [-] (1: nominal motors;
             domain randomization draws it to model the spread of torque constants).
+        firmware: the robot parameters the velocity servo's gains are computed from (default
+            ``robot``); under domain randomization the nominal ones, since firmware is tuned
+            for the robot's nominal mass and inertia, not for the drawn ones.
     """
 
     def __init__(self, scenario: Scenario, robot: RobotParams, physics: PhysicsParams, fast: bool = True,
-                 *, motor_scale: float = 1.0):
+                 *, motor_scale: float = 1.0, firmware: RobotParams | None = None):
         if isinstance(motor_scale, bool) or not (isinstance(motor_scale, (int, float)) and math.isfinite(motor_scale)
                                                   and motor_scale > 0):
             raise ValueError(f"motor_scale must be a finite positive number, got {motor_scale!r}")
@@ -333,6 +336,10 @@ class World:
         self.robot = robot
         self.physics = physics
         self.motor_scale = float(motor_scale)
+        if firmware is not None and not isinstance(firmware, RobotParams):
+            raise TypeError(f"firmware must be a RobotParams or None, got {type(firmware).__name__}")
+        self.firmware = robot if firmware is None else firmware
+        """Robot parameters of the velocity servo's gains."""
         self._shape_friction = math.sqrt(robot.contact_friction)
         """Every shape's pymunk friction: Chipmunk multiplies the two shapes' coefficients, so
         sqrt(mu) on every shape makes every contact pair's coefficient ``contact_friction``."""
@@ -521,14 +528,15 @@ class World:
         """
         rp = self.robot
         dt = self.physics.substep_dt
-        r, b, m, inertia = rp.wheel_radius, rp.half_axle, rp.mass, rp.inertia
+        r, b = rp.wheel_radius, rp.half_axle
         cmd = np.asarray(command, dtype=float).tolist()
         items = [(i, a0, a1) for i, (a0, a1) in enumerate(cmd)]
         if velocity_mode:
             # kp = 2/T, ki = 1/T^2; tau = A^-1 u = r [[m/2, I/2b], [m/2, -I/2b]] u.
             T = self.physics.velocity_servo_time_constant
             kp, ki = 2.0 / T, 1.0 / T**2
-            hv, hw = 0.5 * r * m, 0.5 * r * inertia / b
+            fw = self.firmware
+            hv, hw = 0.5 * fw.wheel_radius * fw.mass, 0.5 * fw.wheel_radius * fw.inertia / fw.half_axle
             servo = (hv * kp, hw * kp, hv * ki, hw * ki, self.physics.velocity_servo_setpoint_weight,
                      self._servo_integrals)
         else:
