@@ -222,22 +222,36 @@ class ApproachPlan:
         return np.vstack([r.sample(t) for r in self.robots])
 
 
+def _outward(body, point: np.ndarray, band: float = 0.01, spacing: float = 0.005) -> np.ndarray | None:
+    """Unit vector [-] out of the polygon ``body`` at ``point`` (outside it): the mean of the unit
+    vectors from the boundary points within ``band`` [m] of the nearest distance to ``point``
+    (so a point touching both sides of a notch gets the notch's axis), or None at zero distance."""
+    ring = body.exterior
+    samples = shapely.line_interpolate_point(ring, np.arange(0.0, ring.length, spacing))
+    q = shapely.get_coordinates(samples)
+    d = np.hypot(*(point - q).T)
+    if d.min() <= 1e-9:
+        return None
+    near = d <= d.min() + band
+    mean = ((point - q[near]) / d[near, None]).sum(axis=0)
+    length = float(np.hypot(*mean))
+    return mean / length if length > 1e-9 else None
+
+
 def _approach_path(start: np.ndarray, goal: np.ndarray, body, obstacles: Sequence[PlannerObstacle],
                    arena: Sequence[float], R: float, resolution: float, discs: list,
                    params: ApproachParams) -> np.ndarray:
     """(K, 2) path from ``start`` to the proper point ``goal``: a Theta* path that keeps
     R + object_margin from the object ``body`` to the lead-in point ``lead_in`` out along the
-    object's outward normal at the goal, then the straight lead-in; where there is none (the
-    lead-in point or the start is not free), the Theta* path with the object inflated by
-    R - object_slack."""
+    object's outward direction at the goal (``_outward``), then the straight lead-in; where there
+    is none (the lead-in point is within R + object_margin of the object, its segment is not
+    free, or the start is not free), the Theta* path with the object inflated by R - object_slack."""
     vertices = body.exterior.coords[:-1]
     fallback = approach_space(vertices, obstacles, arena, R, resolution, discs, params, keep_free=(start, goal))
-    nearest = np.array(shapely.get_coordinates(shapely.shortest_line(shapely.Point(goal), body))[1])
-    normal = goal - nearest
-    length = float(np.hypot(*normal))
-    if length > 1e-9:
-        lead = goal + params.lead_in * normal / length
-        if fallback.segment_clear(lead, goal):
+    normal = _outward(body, goal)
+    if normal is not None:
+        lead = goal + params.lead_in * normal
+        if body.distance(shapely.Point(lead)) >= R + params.object_margin and fallback.segment_clear(lead, goal):
             space = approach_space(vertices, obstacles, arena, R, resolution, discs, params,
                                    keep_free=(start, goal), lead_in=True)
             try:
