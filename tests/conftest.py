@@ -25,3 +25,21 @@ def open_scenario(**overrides) -> dict:
     }
     scenario.update(overrides)
     return scenario
+
+
+def linear_response(accel0: float, decay: float, n: int, dt: float) -> float:
+    """x_n of the semi-implicit recursion x_{k+1} = x_k + dt (accel0 - decay x_k), x_0 = 0: the
+    closed form x_n = accel0 / decay (1 - (1 - decay dt)^n) (x_n = n dt accel0 when decay = 0)."""
+    if decay == 0:
+        return n * dt * accel0
+    return accel0 / decay * (1.0 - (1.0 - decay * dt) ** n)
+
+
+def full_torque_speed(robot, n: int, dt: float, scale: float = 1.0) -> float:
+    """Forward speed [m/s] after n substeps of dt [s] at full torque from rest, on the motor
+    curve: each wheel delivers scale tau_max (1 - s / s0) - c s at wheel speed s = v / r, so
+    m dv/dt = 2 tau / r is linear in v (``linear_response``)."""
+    r, m = robot.wheel_radius, robot.mass
+    accel0 = 2 * scale * robot.tau_max / (r * m)
+    decay = 2 * (scale * robot.tau_max / robot.no_load_speed + robot.viscous_friction) / (r * r * m)
+    return linear_response(accel0, decay, n, dt)

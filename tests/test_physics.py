@@ -14,7 +14,7 @@ from envs import transport_v0
 from envs.transport.params import GRAVITY, PAPER_ROBOT
 from envs.transport.scenario import load_scenario
 from envs.transport.world import PhysicsParams, World, convex_pieces
-from tests.conftest import open_scenario
+from tests.conftest import full_torque_speed, linear_response, open_scenario
 
 RP = PAPER_ROBOT
 
@@ -31,28 +31,36 @@ def body_velocity(world: World, i: int) -> tuple[float, float, float]:
 
 
 def test_equal_torques_give_forward_acceleration():
-    world = make_world()
-    tau = np.zeros((3, 2))
-    tau[0] = [0.5, 0.5]
-    for _ in range(5):
-        world.step(tau, velocity_mode=False)
-    v, lat, w = body_velocity(world, 0)
-    expected = (0.5 + 0.5) / (RP.wheel_radius * RP.mass)  # Eq. 3: m dv/dt = (tau1 + tau2) / r
-    assert v / 0.5 == pytest.approx(expected, rel=0.02)
-    assert abs(w) < 1e-9 and abs(lat) < 1e-9
-    # The robots that got no torque did not move at all.
-    assert body_velocity(world, 1) == (0.0, 0.0, 0.0)
+    # Inside the motor envelope the wheels deliver the command less the viscous loss c s:
+    # Eq. 3 gives m dv/dt = (tau1 + tau2 - 2 c v / r) / r.
+    dt = PhysicsParams().substep_dt
+    for robot in (RP, dataclasses.replace(RP, viscous_friction=0.0)):
+        world = make_world(robot=robot)
+        tau = np.zeros((3, 2))
+        tau[0] = [0.5, 0.5]
+        world.step(tau, velocity_mode=False)  # 0.1 s: 0.14 m/s, well inside the envelope
+        v, lat, w = body_velocity(world, 0)
+        c, r, m = robot.viscous_friction, robot.wheel_radius, robot.mass
+        expected = linear_response((0.5 + 0.5) / (r * m), 2 * c / (r * r * m), 10, dt)
+        assert v == pytest.approx(expected, rel=1e-9)
+        assert abs(w) < 1e-9 and abs(lat) < 1e-9
+        # The robots that got no torque did not move at all.
+        assert body_velocity(world, 1) == (0.0, 0.0, 0.0)
+    assert v == pytest.approx(0.1 * 1.0 / (RP.wheel_radius * RP.mass), rel=1e-12)  # c = 0: Eq. 3 exactly
 
 
 def test_opposite_torques_give_yaw_acceleration():
+    # I domega/dt = b (tau1 - tau2) / r with tau_i = command - c s_i, s_1 = -s_2 = b omega / r.
     world = make_world()
     tau = np.zeros((3, 2))
     tau[1] = [0.6, -0.6]
     for _ in range(10):
         world.step(tau, velocity_mode=False)
     v, _, w = body_velocity(world, 1)
-    expected = RP.half_axle * (0.6 + 0.6) / (RP.wheel_radius * RP.inertia)  # I domega/dt = b (tau1 - tau2) / r
-    assert w / 1.0 == pytest.approx(expected, rel=0.02)
+    b, r, inertia, c = RP.half_axle, RP.wheel_radius, RP.inertia, RP.viscous_friction
+    expected = linear_response(b * (0.6 + 0.6) / (r * inertia), 2 * c * b * b / (r * r * inertia), 100,
+                               PhysicsParams().substep_dt)
+    assert w == pytest.approx(expected, rel=1e-9)
     assert abs(v) < 1e-9
     # tau1 is the right wheel: more torque on the right turns counter-clockwise (omega > 0).
     assert w > 0
@@ -73,9 +81,10 @@ def lateral_ratio(robot) -> float:
 
 
 def test_no_lateral_slip_while_turning_at_speed():
-    # With traction the lateral speed is what one 10 ms substep of rotation leaves before the
-    # next impulse removes it: about omega * dt_sub = 1 % of the forward speed.
-    assert lateral_ratio(RP) < 1.5 * 1.0 * PhysicsParams().substep_dt
+    # The traction groove is solved with everything else, so the lateral speed left after a
+    # substep is the solver's residue, far below the omega * dt_sub = 1 % of the forward speed
+    # that a correction applied between substeps would leave.
+    assert lateral_ratio(RP) < 1e-6
     # Without traction the same manoeuvre slides sideways: the constraint is what holds it.
     assert lateral_ratio(dataclasses.replace(RP, traction=1e-4)) > 0.2
 
@@ -88,22 +97,26 @@ def test_a_hard_shove_slides_a_robot_sideways_by_coulomb_traction():
     body.velocity = (0.0, shove)
     world.step(np.zeros((3, 2)), velocity_mode=False)
     decel = RP.traction * GRAVITY
-    # Coulomb sliding: the lateral speed falls by traction*g*dt each substep before the position
-    # update (semi-implicit Euler), so the slide is dt * sum_k max(0, v0 - k a dt); the
-    # continuous-time figure v0^2 / (2 a) is within one substep's travel of it.
+    # Coulomb sliding: Chipmunk moves the bodies first, then solves the velocities, where the
+    # traction groove takes traction*g*dt off the lateral speed each substep; so the slide is
+    # dt * sum_k max(0, v0 - k a dt), k = 0..9; the continuous-time figure v0^2 / (2 a) is
+    # within one substep's travel of it.
     dt = PhysicsParams().substep_dt
     slide = body.position.y - y0
-    discrete = dt * sum(max(0.0, shove - k * decel * dt) for k in range(1, 11))
+    discrete = dt * sum(max(0.0, shove - k * decel * dt) for k in range(10))
     assert slide == pytest.approx(discrete, rel=1e-6)
     assert abs(slide - shove**2 / (2 * decel)) < shove * dt
-    assert body_velocity(world, 0)[1] == 0.0
-    # A shove below one substep's traction impulse is absorbed at once: no slide.
+    assert abs(body_velocity(world, 0)[1]) < 1e-15
+    # A shove below one substep's traction impulse is absorbed within the first substep: the
+    # robot moves only that substep's v0 dt.
     world = make_world()
     body = world.robot_bodies[0]
-    body.velocity = (0.0, 0.5 * decel * PhysicsParams().substep_dt)
+    small = 0.5 * decel * PhysicsParams().substep_dt
+    body.velocity = (0.0, small)
     y0 = body.position.y
     world.step(np.zeros((3, 2)), velocity_mode=False)
-    assert abs(body.position.y - y0) < 1e-12
+    assert body.position.y - y0 == pytest.approx(small * dt, rel=1e-9)
+    assert abs(body_velocity(world, 0)[1]) < 1e-15
 
 
 def test_resting_object_stays_put():
@@ -193,7 +206,10 @@ def test_velocity_servo_reaches_set_point():
     world = make_world()
     target = np.zeros((3, 2))
     target[2] = [RP.v_max, -RP.omega_max]
-    for _ in range(10):  # 1 s = 20 servo time constants
+    # 2 s: the turn saturates the motors for 0.5 s (I = 2.3 kg m^2), after which the integral's
+    # share of the set-point (1 - w, PhysicsParams.velocity_servo_setpoint_weight) comes in with
+    # the servo's slow pole, 7.3 /s.
+    for _ in range(20):
         world.step(target, velocity_mode=True)
     v, _, w = body_velocity(world, 2)
     assert v == pytest.approx(RP.v_max, rel=1e-3) and w == pytest.approx(-RP.omega_max, rel=1e-3)
@@ -205,7 +221,9 @@ def test_torque_mode_speed_follows_impulse_of_saturated_action():
     # Out-of-range finite actions are clipped to [-1, 1] -> tau_max.
     env.step({"robot_0": np.array([5.0, 5.0]), "robot_1": np.zeros(2), "robot_2": np.zeros(2)})
     v = env.snapshot().robot_velocities[0, 0]
-    assert v == pytest.approx(2 * RP.tau_max / (RP.wheel_radius * RP.mass) * 0.1, rel=1e-6)
+    assert v == pytest.approx(full_torque_speed(RP, 10, PhysicsParams().substep_dt), rel=1e-9)
+    # Without the motor curve it would be Eq. 3's 2 tau_max / (r m) t; the curve takes 9 % off.
+    assert v < 0.95 * 2 * RP.tau_max / (RP.wheel_radius * RP.mass) * 0.1
 
 
 @pytest.mark.parametrize("target", ["wall", "object"])

@@ -27,7 +27,7 @@ from envs.transport.randomization import (
 from envs.transport.scenario import load_scenario
 from envs.transport.world import PhysicsParams, World
 from experiments import evaluate
-from tests.conftest import ACTION_MODES, open_scenario
+from tests.conftest import ACTION_MODES, full_torque_speed, open_scenario
 from tests.test_env_determinism import rollout
 
 FIELDS = tuple(f.name for f in dataclasses.fields(Randomization))
@@ -229,7 +229,9 @@ def test_world_is_built_from_the_drawn_values():
     assert world.object_body.moment == pytest.approx(reference.object_body.moment * d["object_mass"] / env.scenario.object_mass,
                                                      rel=1e-12)
     assert all(b.mass == d["robot_mass"] and b.moment == d["robot_inertia"] for b in world.robot_bodies)
-    assert all(s.friction == d["contact_friction"] for s in (*world.robot_shapes, *world.object_shapes))
+    # Every shape carries sqrt(mu), so that Chipmunk's product is the drawn coefficient.
+    assert all(s.friction ** 2 == pytest.approx(d["contact_friction"], rel=1e-12)
+               for s in (*world.robot_shapes, *world.object_shapes))
     pivot = next(c for c in world.space.constraints if type(c).__name__ == "PivotJoint")
     assert pivot.max_force == pytest.approx(d["object_friction"] * d["object_mass"] * GRAVITY, rel=1e-12)
     assert world.motor_scale == d["motor_scale"]
@@ -274,16 +276,19 @@ def test_motor_scale_scales_the_torque_mode_acceleration_from_rest(scale):
         assert not snap.robot_object_contact[0] and snap.collisions == 0
         return float(snap.robot_velocities[0, 0])
 
-    dt = PhysicsParams().control_dt
+    physics = PhysicsParams()
     nominal = forward_speed(None)
     scaled = forward_speed(only(motor_scale=(scale, scale)))
     rp = PAPER_ROBOT
-    # Eq. 3: dv/dt = k (tau1 + tau2) / (r m), from rest, over one control step
-    assert scaled == pytest.approx(scale * 2 * rp.tau_max / (rp.wheel_radius * rp.mass) * dt, rel=0.01)
-    assert scaled / nominal == pytest.approx(scale, rel=1e-12)
-    # The drawn robot mass enters Eq. 3 too: twice the mass, half the acceleration.
+    # Eq. 3 on the motor curve, from rest, over one control step: each wheel delivers
+    # k tau_max (1 - s / s0) - c s (tests/test_physics.py: full_torque_speed).
+    assert scaled == pytest.approx(full_torque_speed(rp, physics.substeps, physics.substep_dt, scale), rel=1e-9)
+    assert nominal == pytest.approx(full_torque_speed(rp, physics.substeps, physics.substep_dt), rel=1e-9)
+    assert (scaled < nominal) == (scale < 1)
+    # The drawn robot mass enters Eq. 3 too: twice the mass, about half the acceleration.
     heavy = forward_speed(only(robot_mass_scale=(2.0, 2.0)))
-    assert heavy / nominal == pytest.approx(0.5, rel=1e-12)
+    assert heavy == pytest.approx(full_torque_speed(dataclasses.replace(rp, mass=2 * rp.mass), physics.substeps,
+                                                    physics.substep_dt), rel=1e-9)
 
 
 def test_motor_scale_limits_the_velocity_servo():
@@ -296,14 +301,18 @@ def test_motor_scale_limits_the_velocity_servo():
             env.step({"robot_0": np.array([1.0, 0.0]), "robot_1": np.zeros(2), "robot_2": np.zeros(2)})
         return float(env.unwrapped.snapshot().robot_velocities[0, 0])
 
-    # At full motor strength (2.8 m/s^2 saturated) the 0.08 m/s set-point is reached, with some
-    # overshoot, within one 0.1 s step; at 0.01 the saturated acceleration is 0.028 m/s^2:
-    # 0.0028 m/s after one step, and ten times that after ten.
+    # At full motor strength (2.8 m/s^2 saturated) the 0.08 m/s set-point is reached within one
+    # 0.1 s step; at 0.01 the saturated acceleration is at most 0.028 m/s^2.
     assert 0.07 < speed_after(None) < 0.1
     rp = PAPER_ROBOT
-    saturated = 0.01 * 2 * rp.tau_max / (rp.wheel_radius * rp.mass)  # Eq. 3 at k tau_max per wheel
-    assert speed_after(only(motor_scale=(0.01, 0.01))) == pytest.approx(saturated * 0.1, rel=0.01)
-    assert speed_after(only(motor_scale=(0.01, 0.01)), steps=10) == pytest.approx(saturated * 1.0, rel=0.01)
+    # Saturated, the servo's wheels deliver what full torque does on the motor curve, k tau_max
+    # (1 - s / s0) - c s (tests/conftest.py: full_torque_speed).
+    dt = PhysicsParams().substep_dt
+    assert speed_after(only(motor_scale=(0.01, 0.01))) == pytest.approx(full_torque_speed(rp, 10, dt, 0.01), rel=1e-9)
+    assert speed_after(only(motor_scale=(0.01, 0.01)), steps=10) == pytest.approx(full_torque_speed(rp, 100, dt, 0.01),
+                                                                                  rel=1e-9)
+    # (the unscaled viscous loss matters for so weak a motor: 0.024 m/s after 1 s, not 0.028)
+    assert 0.8 * 0.028 < full_torque_speed(rp, 100, dt, 0.01) < 0.028
     # The integral removes the lag once unsaturated: at 0.3 the set-point is still reached.
     assert speed_after(only(motor_scale=(0.3, 0.3)), steps=20) == pytest.approx(0.08, rel=0.01)
 
@@ -311,7 +320,7 @@ def test_motor_scale_limits_the_velocity_servo():
 def test_world_rejects_a_bad_motor_scale():
     scenario = load_scenario(open_scenario(), robot_radius=PAPER_ROBOT.radius)
     for bad in (0.0, -1.0, math.nan, math.inf, True, "1"):
-        with pytest.raises(ValueError, match="motor_scale must be a finite number > 0"):
+        with pytest.raises(ValueError, match="motor_scale must be a finite positive number"):
             World(scenario, PAPER_ROBOT, PhysicsParams(), motor_scale=bad)
 
 

@@ -59,13 +59,23 @@ class PhysicsParams:
     wall_thickness: float = 0.5
     """Thickness of the static wall boxes outside the arena border [m] (thick, so that a fast
     body cannot tunnel through in one substep)."""
-    velocity_servo_time_constant: float = 0.015
-    """Velocity action mode: time constant T of the robots' firmware PI velocity loop
-    (critically damped, both poles at -1/T; see ``World.step``) [s]."""
-    velocity_servo_setpoint_weight: float = 0.55
-    """Velocity action mode: weight w of the set-point in the servo's proportional term,
-    kp (w r - y) [-]. 1 is the plain PI law, whose zero gives a 13.5 % step overshoot; smaller
-    weights trade rise time for overshoot (see docs/method.md#velocity-servo)."""
+    velocity_servo_gain: float = 80.0
+    """Velocity action mode: proportional gain kp of the robots' firmware PI velocity loop
+    [1/s] (the rate at which a velocity error is closed, as an acceleration per unit error;
+    ``World.step``). kp * substep_dt must not exceed 1, so that one substep's correction never
+    overshoots."""
+    velocity_servo_integral_time: float = 0.15
+    """Velocity action mode: integral time Ti of the servo [s] (ki = kp / Ti): the integral
+    removes the steady-state lag under a load, such as pushing the object (within about
+    1 / 7.3 s = 0.14 s with the defaults)."""
+    velocity_servo_setpoint_weight: float = 0.908
+    """Velocity action mode: weight w of the set-point in the proportional term, kp (w r - y)
+    [-]. The closed loop on dV/dt = u has the poles of s^2 + kp s + kp / Ti (-72.7 and -7.3 /s
+    with the defaults) and, from the set-point, the zero -1 / (w Ti): w = 0.908 puts the zero on
+    the slow pole, so a step is answered by the fast pole alone (no overshoot, 90 % in 37 ms
+    from rest to v_max), while a load is still rejected by the integral. Round 2's plain PI
+    (kp = 40 /s, Ti = 0.1 s, w = 1) peaked at 1.10-1.16 of the set-point; see
+    docs/method.md#velocity-servo."""
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.control_dt) and self.control_dt > 0):
@@ -81,11 +91,14 @@ class PhysicsParams:
                              f"got {self.velocity_servo_setpoint_weight!r}")
         if not self.wall_thickness > 0:
             raise ValueError("PhysicsParams.wall_thickness must be positive")
-        if not self.velocity_servo_time_constant >= self.control_dt / self.substeps:
+        if not (math.isfinite(self.velocity_servo_gain) and 0 < self.velocity_servo_gain * self.substep_dt <= 1):
             raise ValueError(
-                "PhysicsParams.velocity_servo_time_constant must be at least one substep "
-                f"({self.control_dt / self.substeps} s) for the discrete servo to be stable"
-            )
+                f"PhysicsParams.velocity_servo_gain must be positive and at most 1 / substep_dt "
+                f"({1 / self.substep_dt} /s) for the discrete servo not to overshoot within a substep, "
+                f"got {self.velocity_servo_gain!r}")
+        if not (math.isfinite(self.velocity_servo_integral_time) and self.velocity_servo_integral_time > 0):
+            raise ValueError(f"PhysicsParams.velocity_servo_integral_time must be positive [s], "
+                             f"got {self.velocity_servo_integral_time!r}")
 
     @property
     def substep_dt(self) -> float:
@@ -151,8 +164,9 @@ def _substeps(space, handles, accessors, items, servo, motor, friction, substeps
     [int e_v, int e_w] list carried across control steps (updated in place).
     ``motor`` is (1/r, b/r, tau_max, 1/no_load_speed, viscous, scale).
 
-    ``friction`` is (f_max, m_max, 1/mass, 1/moment, budget) of the object, ``budget`` the
-    joints' current [force, torque] limits (updated in place), or None when f_max is 0. The
+    ``friction`` is (f_max, m_max, 1/mass, 1/moment, budget, touches) of the object, ``budget``
+    the joints' current [force, torque] limits and whether it slid in the last substep (updated
+    in place), ``touches`` the robots' contact counts with it, or None when f_max is 0. The
     limits follow the ellipsoidal limit surface (F / f_max)^2 + (M / m_max)^2 <= 1
     (docs/method.md#ground-friction): from the last substep's speed |v|, yaw rate |omega| and
     friction impulses (j_F, j_M), the frictionless twist s = |v| + j_F / m, r = |omega| + j_M / I.
@@ -166,16 +180,17 @@ def _substeps(space, handles, accessors, items, servo, motor, friction, substeps
     robots, grooves, (obj, pivot, gear) = handles
     cos, sin, sqrt = math.cos, math.sin, math.sqrt
     if friction is not None:
-        f_max, m_max, inv_m, inv_i, budget = friction
+        f_max, m_max, inv_m, inv_i, budget, touches = friction
         # Impulse coordinates scaled by the ellipse's axes: u = Lambda_F / (f_max dt), w = Lambda_M / (m_max dt).
         sf, sm = f_max * dt, m_max * dt
         alpha, beta = inv_m * sf * sf, inv_i * sm * sm
         inv_a2, inv_b2 = 1.0 / (alpha * alpha), 1.0 / (beta * beta)
     rows = [(robots[i], grooves[i], i, a0, a1) for i, a0, a1 in items]
     inv_r, b_r, tau_max, inv_w0, viscous, scale = motor
+    k_emf = tau_max * inv_w0
     if servo is not None:
         kpv, kpw, kiv, kiw, weight, integrals = servo
-    for _ in range(substeps):
+    for n in range(substeps):
         for h, g, i, a0, a1 in rows:
             th = get_angle(h)
             vel = get_vel(h)
@@ -187,10 +202,21 @@ def _substeps(space, handles, accessors, items, servo, motor, friction, substeps
             s1 = v * inv_r + w * b_r
             s2 = v * inv_r - w * b_r
             # DC-motor envelope: the available torque falls linearly to zero at the no-load speed.
-            hi1 = tau_max * min(1.0, 1.0 - s1 * inv_w0)
-            lo1 = -tau_max * min(1.0, 1.0 + s1 * inv_w0)
-            hi2 = tau_max * min(1.0, 1.0 - s2 * inv_w0)
-            lo2 = -tau_max * min(1.0, 1.0 + s2 * inv_w0)
+            # tau in [-tau_max min(1, 1 + s / s0), tau_max min(1, 1 - s / s0)]
+            x1 = s1 * k_emf
+            x2 = s2 * k_emf
+            if x1 > 0.0:
+                hi1 = tau_max - x1
+                lo1 = -tau_max
+            else:
+                hi1 = tau_max
+                lo1 = -tau_max - x1
+            if x2 > 0.0:
+                hi2 = tau_max - x2
+                lo2 = -tau_max
+            else:
+                hi2 = tau_max
+                lo2 = -tau_max - x2
             if servo is None:
                 t1 = a0
                 t2 = a1
@@ -228,8 +254,15 @@ def _substeps(space, handles, accessors, items, servo, motor, friction, substeps
             force = (t1 + t2) * inv_r
             set_force(h, (force * c, force * s))
             set_torque(h, (t1 - t2) * b_r)
-            set_anchor(g, get_pos(h))
-        if friction is not None:
+            # The groove's pin where Chipmunk's position update (first in its step) will put the
+            # axle centre, so the groove constrains the axle centre, not a point behind it.
+            pos = get_pos(h)
+            set_anchor(g, (pos.x + vel.x * dt, pos.y + vel.y * dt))
+        # Skipped after the first substep while no robot touches the object and it stuck in the
+        # last substep: nothing can push it then (a force set on its body from outside acts in
+        # the first substep only, since Chipmunk clears forces after each step), so it sticks
+        # again and the limits stay at their maxima.
+        if friction is not None and (n == 0 or budget[2] or touches[0] or touches[1] or touches[2]):
             vel = get_vel(obj)
             s = sqrt(vel.x * vel.x + vel.y * vel.y) + get_impulse(pivot) * inv_m
             r = abs(get_w(obj)) + get_impulse(gear) * inv_i
@@ -238,7 +271,9 @@ def _substeps(space, handles, accessors, items, servo, motor, friction, substeps
             if S * S * inv_a2 + R * R * inv_b2 <= 1.0:  # sticks: hold with the whole budget
                 fb = f_max
                 mb = m_max
-            else:  # slides: return mapping onto the ellipse, u = S / (alpha + lam), w = R / (beta + lam)
+                budget[2] = False
+            else:
+                budget[2] = True  # slides: return mapping onto the ellipse, u = S / (alpha + lam), w = R / (beta + lam)
                 lam = 0.0
                 for _ in range(50):
                     p = 1.0 / (alpha + lam)
@@ -426,7 +461,7 @@ class World:
         self.object_local_vertices = local
         self.object_friction_joints = (pivot, gear)
         """The ground-friction constraints (pymunk ``PivotJoint``, ``GearJoint``)."""
-        self._friction_budget = [pivot.max_force, gear.max_force]
+        self._friction_budget = [pivot.max_force, gear.max_force, False]
 
     def _add_robots(self) -> None:
         rp = self.robot
@@ -512,10 +547,10 @@ class World:
                 torques (tau_1 right, tau_2 left) [N m], already within +-tau_max. Velocity mode:
                 body-velocity set-points (v [m/s], omega [rad/s]), realised by the robot's
                 firmware servo: every substep a PI law u = kp (w r - y) + ki int (r - y) on the
-                velocity y = (v, omega) with set-point r (kp = 2/T, ki = 1/T^2: critically
-                damped for dV/dt = u, T = ``PhysicsParams.velocity_servo_time_constant``;
-                w = ``velocity_servo_setpoint_weight``; the integral removes the steady-state
-                lag under load, such as pushing the object) is mapped to wheel torques through
+                velocity y = (v, omega) with set-point r (kp = ``velocity_servo_gain``,
+                ki = kp / ``velocity_servo_integral_time``, w = ``velocity_servo_setpoint_weight``
+                of ``PhysicsParams``; the integral removes the steady-state lag under load,
+                such as pushing the object) is mapped to wheel torques through
                 tau = A^-1 u (docs/method.md#velocity-servo); both torques are scaled down
                 together into the motor envelope if either leaves it (keeping the commanded
                 curvature), and the integral is frozen while saturated (anti-windup).
@@ -532,9 +567,9 @@ class World:
         cmd = np.asarray(command, dtype=float).tolist()
         items = [(i, a0, a1) for i, (a0, a1) in enumerate(cmd)]
         if velocity_mode:
-            # kp = 2/T, ki = 1/T^2; tau = A^-1 u = r [[m/2, I/2b], [m/2, -I/2b]] u.
-            T = self.physics.velocity_servo_time_constant
-            kp, ki = 2.0 / T, 1.0 / T**2
+            # tau = A^-1 u = r [[m/2, I/2b], [m/2, -I/2b]] u.
+            kp = self.physics.velocity_servo_gain
+            ki = kp / self.physics.velocity_servo_integral_time
             fw = self.firmware
             hv, hw = 0.5 * fw.wheel_radius * fw.mass, 0.5 * fw.wheel_radius * fw.inertia / fw.half_axle
             servo = (hv * kp, hw * kp, hv * ki, hw * ki, self.physics.velocity_servo_setpoint_weight,
@@ -544,7 +579,8 @@ class World:
         motor = (1.0 / r, b / r, rp.tau_max, 1.0 / rp.no_load_speed, rp.viscous_friction, self.motor_scale)
         f_max, m_max = self.object_friction_limits
         body = self.object_body
-        friction = (f_max, m_max, 1.0 / body.mass, 1.0 / body.moment, self._friction_budget) if f_max > 0 else None
+        friction = (f_max, m_max, 1.0 / body.mass, 1.0 / body.moment, self._friction_budget,
+                    self._object_touches) if f_max > 0 else None
         accessors = _FAST[0] if self.fast else _PUBLIC
         space = self.space._space if self.fast else self.space
         _substeps(space, self._handles, accessors, items, servo, motor, friction, self.physics.substeps, dt)
