@@ -78,9 +78,11 @@ class TransportEnv(ParallelEnv, EzPickle):
     A top-down pymunk world (gravity 0) built from the paper "Multiple robots motion control to
     transport an object" (Dai, Qian, Lee, Filomat 2018). Three nonholonomic robots (circles of
     radius ``RobotParams.radius``, 0.15 m), driven by wheel torques with the paper's dynamics
-    (Eq. 3) and a traction-bounded no-slip constraint (Eq. 1), must push/cage a polygon object
-    (convex or concave, with Coulomb ground friction) so that its centroid reaches the goal,
-    around static obstacles, inside walls. See ``envs/transport/world.py`` for the physics.
+    (Eq. 3) through a DC-motor curve and a traction-bounded no-slip constraint (Eq. 1), must
+    push/cage a polygon object (convex or concave, with Coulomb ground friction whose force and
+    torque share one limit surface) so that its centroid reaches the goal, around static
+    obstacles, inside walls. See ``envs/transport/world.py`` and docs/method.md#robot-simulation
+    for the physics.
 
     ## Agents
     ``robot_0`` (the leader, the scenario's first robot), ``robot_1``, ``robot_2``. All agents
@@ -91,8 +93,8 @@ class TransportEnv(ParallelEnv, EzPickle):
     * ``action_mode="torque"``: (right, left) wheel torques, scaled to +-``tau_max`` [N m].
     * ``action_mode="velocity"``: (v, omega) set-points scaled to +-``v_max`` [m/s] and
       +-``omega_max`` [rad/s] (the paper's 0.08 m/s, 0.62 rad/s), realised by the robot's
-      firmware velocity servo (PI, critically damped with T = 50 ms, torque-saturated, with
-      anti-windup; see ``World.step``).
+      firmware velocity servo (PI with set-point weighting: no overshoot, 90 % of a v_max step
+      in 37 ms; held inside the motor curve, with anti-windup; see ``World.step``).
     NaN/inf actions, wrong shapes, unknown or missing agents raise (see ``step``).
 
     ## Observation Space
@@ -214,10 +216,15 @@ class TransportEnv(ParallelEnv, EzPickle):
       unchanged, so the version number was kept.
     * v0 (domain randomization): the optional ``randomization`` argument and
       ``Snapshot.randomization``; off by default, with everything else unchanged bit for bit.
+    * v1 (physics fidelity): static friction that holds (wheel forces solved with the
+      contacts), traction as a solver constraint, a DC-motor curve (top speed 0.70 m/s), one
+      limit surface for the object's sliding and turning friction, every contact pair at the
+      documented 0.5, a velocity servo without overshoot, and domain randomization drawing
+      against this physics. Dynamics changed, so results are not comparable with v0's.
     """
 
     metadata = {
-        "name": "transport_v0",
+        "name": "transport_v1",
         "render_modes": ["human", "rgb_array"],
         "is_parallelizable": True,
         "render_fps": 10,

@@ -609,6 +609,21 @@ class World:
         vx, vy = body.velocity
         return np.array([x, y, body.angle]), np.array([vx, vy, body.angular_velocity])
 
+    def max_penetration(self) -> float:
+        """Deepest overlap of any contact of a robot or the object now [m] (0 when none): the
+        largest -distance over the contact points of their arbiters (Chipmunk reports a
+        penetrating contact's distance as negative)."""
+        deepest = [0.0]
+
+        def visit(arbiter) -> None:
+            for point in arbiter.contact_point_set.points:
+                if -point.distance > deepest[0]:
+                    deepest[0] = -point.distance
+
+        for body in (*self.robot_bodies, self.object_body):
+            body.each_arbiter(visit)
+        return deepest[0]
+
     def object_world_vertices(self, local: np.ndarray | None = None) -> np.ndarray:
         """Points given in the object's body frame (default: its vertices), in the world frame."""
         local = self.object_local_vertices if local is None else local
