@@ -13,7 +13,8 @@ from shapely.ops import unary_union
 from envs import transport_v0
 from envs.transport.params import GRAVITY, PAPER_ROBOT
 from envs.transport.scenario import load_scenario
-from envs.transport.world import PhysicsParams, World, convex_pieces
+from envs.transport.decomposition import convex_pieces
+from envs.transport.world import PhysicsParams, World
 from tests.conftest import open_scenario
 
 RP = PAPER_ROBOT

@@ -33,9 +33,9 @@ import math
 import numpy as np
 import pymunk
 import shapely
-from pymunk import autogeometry
 from shapely.geometry import Polygon
 
+from .decomposition import convex_pieces
 from .params import GRAVITY, RobotParams
 from .scenario import CircleObstacle, Scenario
 
@@ -84,33 +84,6 @@ class PhysicsParams:
     def substep_dt(self) -> float:
         """Length of one physics substep [s]."""
         return self.control_dt / self.substeps
-
-
-def convex_pieces(vertices: np.ndarray) -> list[np.ndarray]:
-    """Split a simple CCW polygon (N, 2) into convex pieces whose union is the polygon.
-
-    Convex input is returned whole. Concave input uses pymunk's exact convex decomposition
-    (tolerance 0); if that does not reproduce the polygon's area to 1e-9 relative, it falls back
-    to shapely's constrained Delaunay triangulation, which always does.
-    """
-    vertices = np.asarray(vertices, dtype=float)
-    poly = Polygon(vertices)
-    if abs(poly.convex_hull.area - poly.area) <= 1e-12 * max(poly.area, 1.0):
-        return [vertices]
-    closed = [tuple(p) for p in vertices] + [tuple(vertices[0])]
-    pieces = []
-    try:
-        for piece in autogeometry.convex_decomposition(closed, 0.0):
-            pts = np.array([tuple(p) for p in piece[:-1]], dtype=float)
-            if len(pts) >= 3 and Polygon(pts).area > 0:
-                pieces.append(pts)
-    except Exception:  # pymunk raises on inputs its decomposition cannot handle
-        pieces = []
-    total = sum(Polygon(p).area for p in pieces)
-    if pieces and abs(total - poly.area) <= 1e-9 * poly.area:
-        return pieces
-    triangles = shapely.constrained_delaunay_triangles(poly)
-    return [np.asarray(t.exterior.coords[:-1], dtype=float) for t in triangles.geoms]
 
 
 def support_radius(vertices: np.ndarray, samples_per_axis: int = 200) -> float:
