@@ -13,8 +13,8 @@ contract)::
 from __future__ import annotations
 
 from pettingzoo.utils import wrappers
-from pettingzoo.utils.conversions import parallel_to_aec
 
+from .transport.aec import TransportAEC
 from .transport.env import TransportEnv
 
 __all__ = ["env", "parallel_env", "raw_env", "TransportEnv"]
@@ -31,6 +31,7 @@ def parallel_env(**kwargs) -> TransportEnv:
 
 
 def env(**kwargs):
-    """The AEC form: ``parallel_to_aec`` of the parallel env, with PettingZoo's order-enforcing
-    wrapper (errors on step before reset, etc.)."""
-    return wrappers.OrderEnforcingWrapper(parallel_to_aec(raw_env(**kwargs)))
+    """The AEC form: ``parallel_to_aec`` of the parallel env (``TransportAEC``, which checks
+    each action on its own turn: a bad one raises naming the agent and changes nothing), with
+    PettingZoo's order-enforcing wrapper (errors on step before reset, etc.)."""
+    return wrappers.OrderEnforcingWrapper(TransportAEC(raw_env(**kwargs)))

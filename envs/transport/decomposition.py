@@ -31,9 +31,10 @@ PIECE_AREA_FRACTION = 1e-12
 """Convex pieces with at most this fraction of the polygon's area are dropped [-]. A
 decomposition of nearly repeated or collinear vertices can emit such slivers (three points
 within 1e-14 m of one another, area 1e-30 m^2, from a valid 200-vertex star), whose pymunk
-moment of inertia is -inf and on which Chipmunk aborts the process. A polygon of at most
-``scenario.MAX_VERTICES`` vertices has fewer than 1000 pieces, so the dropped area stays
-below 1e-9 of the polygon's."""
+moment of inertia is -inf and on which Chipmunk aborts the process. The triangulation of a
+polygon of at most ``scenario.MAX_VERTICES`` (1000) vertices has at most 998 triangles, so the
+area it drops stays below 1e-9 of the polygon's (``AREA_TOLERANCE``, which every piece set
+returned is checked against)."""
 AREA_TOLERANCE = 1e-9
 """Relative difference allowed between the pieces' total area and the polygon's [-]."""
 _TINY = sys.float_info.min

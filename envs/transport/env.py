@@ -22,6 +22,9 @@ from .world import PhysicsParams, World
 
 AGENTS = ("robot_0", "robot_1", "robot_2")
 ACTION_MODES = ("torque", "velocity")
+REAL_ACTION_KINDS = "fiu"
+"""NumPy dtype kinds an action may have: float, signed and unsigned int (see
+``TransportEnv.validate_action``)."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -85,7 +88,8 @@ class TransportEnv(ParallelEnv, EzPickle):
       +-``omega_max`` [rad/s] (the paper's 0.08 m/s, 0.62 rad/s), realised by the robot's
       firmware velocity servo (PI, critically damped with T = 50 ms, torque-saturated, with
       anti-windup; see ``World.step``).
-    NaN/inf actions, wrong shapes, unknown or missing agents raise (see ``step``).
+    NaN/inf actions, wrong shapes, actions that are not int or float (str, bytes, complex,
+    bool), unknown or missing agents raise (see ``step`` and ``validate_action``).
 
     ## Observation Space
     An egocentric float32 vector per agent (robot frame: x forward, y to the left), always finite
@@ -304,8 +308,8 @@ class TransportEnv(ParallelEnv, EzPickle):
         Raises (before anything changes, so the env is exactly as it was):
             RuntimeError: before ``reset()``, or after the episode has ended.
             KeyError: an unknown agent, or a live agent missing from ``actions``.
-            ValueError: an action with a wrong shape, or NaN/inf entries (the message names the
-                agent).
+            ValueError: an action with a wrong shape, NaN/inf entries, or entries that are not
+                int or float (``validate_action``; the message names the agent).
         """
         if self._needs_reset or self.world is None:
             raise RuntimeError("step() called before reset(): call env.reset() first")
@@ -345,16 +349,18 @@ class TransportEnv(ParallelEnv, EzPickle):
         return observations, rewards, terminations, truncations, infos
 
     def _validate_actions(self, actions: Mapping) -> np.ndarray:
-        """(3, 2) clipped actions, or an error naming the agent and the problem."""
+        """(3, 2) clipped actions, or an error naming the agent and the problem (each agent's
+        action checked by ``validate_action``)."""
         if not isinstance(actions, Mapping):
             raise TypeError(f"actions must be a dict agent -> action, got {type(actions).__name__}")
-        if len(actions) == 3:  # fast path: all three agents, well-formed actions
+        if len(actions) == 3:  # fast path: all three agents, well-formed real-number actions
             try:
-                command = np.array([actions["robot_0"], actions["robot_1"], actions["robot_2"]], dtype=float)
+                command = np.array([actions["robot_0"], actions["robot_1"], actions["robot_2"]])
             except (KeyError, TypeError, ValueError):
                 command = None
-            if command is not None and command.shape == (3, 2) and np.isfinite(command).all():
-                return np.clip(command, -1.0, 1.0)
+            if (command is not None and command.dtype.kind in REAL_ACTION_KINDS
+                    and command.shape == (3, 2) and np.isfinite(command).all()):
+                return np.clip(np.asarray(command, dtype=float), -1.0, 1.0)
         for agent in actions:
             if agent not in self.possible_agents:
                 raise KeyError(f"unknown agent {agent!r}; agents are {self.agents}")
@@ -362,16 +368,33 @@ class TransportEnv(ParallelEnv, EzPickle):
         for i, agent in enumerate(self.possible_agents):
             if agent not in actions:
                 raise KeyError(f"no action for live agent {agent!r}: every live agent must act each step")
-            try:
-                a = np.asarray(actions[agent], dtype=float)
-            except (TypeError, ValueError) as exc:
-                raise ValueError(f"{agent}: action is not a numeric array ({exc})") from None
-            if a.shape != (2,):
-                raise ValueError(f"{agent}: action has shape {a.shape}, expected (2,)")
-            if not np.all(np.isfinite(a)):
-                raise ValueError(f"{agent}: action {a.tolist()} has NaN or inf entries")
-            command[i] = a
+            command[i] = self.validate_action(agent, actions[agent])
         return np.clip(command, -1.0, 1.0)
+
+    @staticmethod
+    def validate_action(agent: str, action) -> np.ndarray:
+        """``agent``'s action as a (2,) float array (not yet clipped), or ValueError naming the
+        agent: the action must be 2 finite real numbers, an int or float array (or a list of
+        them). Strings and bytes (even "0.5"), complex numbers and booleans are rejected:
+        ``np.array(["0.5", "1"], dtype=float)`` would parse the text and a complex action would
+        lose its imaginary part, and an all-bool action (a mask passed by mistake) is not a
+        torque. A bool mixed with numbers in one list is converted by NumPy like the numbers
+        (True -> 1.0) before this check can see it. ``step`` and the AEC form
+        (``envs.transport.aec``) check each action with this one function."""
+        try:
+            a = np.asarray(action)
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"{agent}: action is not a numeric array ({exc})") from None
+        if a.dtype.kind not in REAL_ACTION_KINDS:
+            raise ValueError(f"{agent}: action is not a numeric array of real numbers: {action!r} has "
+                             f"dtype {a.dtype} (int or float expected; str, bytes, complex and bool are "
+                             "rejected)")
+        if a.shape != (2,):
+            raise ValueError(f"{agent}: action has shape {a.shape}, expected (2,)")
+        a = np.asarray(a, dtype=float)
+        if not np.all(np.isfinite(a)):
+            raise ValueError(f"{agent}: action {a.tolist()} has NaN or inf entries")
+        return a
 
     # ------------------------------------------------------------------ observation
     def _read_world(self) -> None:

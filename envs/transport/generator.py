@@ -21,7 +21,11 @@ from shapely.geometry import LineString, Point, Polygon, box
 from envs.transport import geometry
 from envs.transport.scenario import (
     DEFAULT_GOAL_TOLERANCE,
+    MAX_ARENA_SIDE,
+    MAX_VERTICES,
     N_ROBOTS,
+    OBJECT_FRICTION_RANGE,
+    OBJECT_MASS_RANGE,
     RANDOM_KINDS,
     CircleObstacle,
     Obstacle,
@@ -57,9 +61,10 @@ class RandomScenarioParams:
     convex_corners: tuple[int, int] = (3, 8)
     """Range (inclusive) of the corner count of a convex object [-]."""
     object_mass: tuple[float, float] = (2.0, 4.0)
-    """Range of the object's mass [kg]."""
+    """Range of the object's mass [kg], inside ``scenario.OBJECT_MASS_RANGE``."""
     object_friction: tuple[float, float] = (0.3, 0.5)
-    """Range of the object-ground Coulomb coefficient [-]."""
+    """Range of the object-ground Coulomb coefficient [-], inside
+    ``scenario.OBJECT_FRICTION_RANGE``."""
     max_obstacles: int = 4
     """The obstacle count is drawn uniformly from 0..max_obstacles [-]."""
     circle_fraction: float = 0.5
@@ -86,24 +91,27 @@ class RandomScenarioParams:
     min_segment: float = 0.75
     """Least length of each corridor segment of a bent corridor [m]."""
     goal_tolerance: float = DEFAULT_GOAL_TOLERANCE
-    """Success radius of the drawn scenarios [m]."""
+    """Success radius of the drawn scenarios [m], below ``min_goal_distance`` (so that no draw
+    starts at its goal)."""
     placement_tries: int = 50
     """Draws per obstacle, per robot and per corridor before the whole scenario is redrawn [-]."""
     max_tries: int = 100
     """Whole-scenario redraws before ``random_scenario`` gives up with RuntimeError [-]."""
 
     def __post_init__(self) -> None:
-        def check_range(name: str, low_bound: float, integer: bool = False) -> None:
+        def check_range(name: str, low_bound: float, integer: bool = False,
+                        high_bound: float = math.inf) -> None:
             low, high = getattr(self, name)
             if integer and not all(isinstance(v, int) for v in (low, high)):
                 raise ValueError(f"RandomScenarioParams.{name} must hold integers, got {(low, high)}")
-            if not (math.isfinite(low) and math.isfinite(high) and low_bound <= low <= high):
+            if not (math.isfinite(low) and math.isfinite(high) and low_bound <= low <= high <= high_bound):
+                limit = f" <= {high_bound:g}" if math.isfinite(high_bound) else ""
                 raise ValueError(f"RandomScenarioParams.{name} must be a range {low_bound:g} <= "
-                                 f"low <= high, got {(low, high)}")
+                                 f"low <= high{limit}, got {(low, high)}")
 
-        if len(self.arena) != 2 or not all(math.isfinite(a) and a > 0 for a in self.arena):
-            raise ValueError(f"RandomScenarioParams.arena must be 2 positive numbers, got "
-                             f"{self.arena}")
+        if len(self.arena) != 2 or not all(math.isfinite(a) and 0 < a <= MAX_ARENA_SIDE for a in self.arena):
+            raise ValueError(f"RandomScenarioParams.arena must be 2 numbers in (0, {MAX_ARENA_SIDE:g}] "
+                             f"[m] (scenario.MAX_ARENA_SIDE), got {self.arena}")
         if not self.kinds or any(k not in RANDOM_KINDS for k in self.kinds):
             raise ValueError(f"RandomScenarioParams.kinds must be a non-empty subset of "
                              f"{RANDOM_KINDS}, got {self.kinds}")
@@ -111,11 +119,11 @@ class RandomScenarioParams:
         if not (math.isfinite(self.concave_min_size) and 0 < self.concave_min_size <= self.object_size[1]):
             raise ValueError("RandomScenarioParams.concave_min_size must lie in (0, object_size[1]] [m], "
                              f"got {self.concave_min_size!r}")
-        check_range("convex_corners", 3, integer=True)
-        check_range("object_mass", 1e-6)
-        check_range("object_friction", 0.0)
+        check_range("convex_corners", 3, integer=True, high_bound=MAX_VERTICES)
+        check_range("object_mass", OBJECT_MASS_RANGE[0], high_bound=OBJECT_MASS_RANGE[1])
+        check_range("object_friction", OBJECT_FRICTION_RANGE[0], high_bound=OBJECT_FRICTION_RANGE[1])
         check_range("obstacle_size", 1e-3)
-        check_range("obstacle_corners", 3, integer=True)
+        check_range("obstacle_corners", 3, integer=True, high_bound=MAX_VERTICES)
         check_range("bend_angle", 0.0)
         if self.bend_angle[1] > math.pi / 2:
             raise ValueError(f"RandomScenarioParams.bend_angle must not exceed pi/2, got "
@@ -138,6 +146,10 @@ class RandomScenarioParams:
             if not getattr(self, name) > 0:
                 raise ValueError(f"RandomScenarioParams.{name} must be > 0, got "
                                  f"{getattr(self, name)!r}")
+        if not self.goal_tolerance < self.min_goal_distance:
+            raise ValueError(f"RandomScenarioParams.goal_tolerance ({self.goal_tolerance!r} m) must be "
+                             f"below min_goal_distance ({self.min_goal_distance!r} m): a draw would "
+                             "start at its goal")
         for name in ("placement_tries", "max_tries"):
             if not (isinstance(getattr(self, name), int) and getattr(self, name) >= 1):
                 raise ValueError(f"RandomScenarioParams.{name} must be an integer >= 1, got "
@@ -366,6 +378,8 @@ def random_scenario(rng: np.random.Generator, *, robot_radius: float,
             vertices = geometry.as_counter_clockwise(local + points[0])
             object_shape = Polygon(vertices)
             centroid = geometry.polygon_centroid(vertices)
+            if math.dist(centroid, points[-1]) <= params.goal_tolerance:  # rounding only
+                raise _Rejected("the object starts within goal_tolerance of the goal")
             corridor = LineString(np.vstack([centroid, points[1:]]))
             obstacles = _draw_obstacles(rng, params, corridor, clearance, 2 * R + params.margin)
             obstacle_shapes = [o.shape() for o in obstacles]

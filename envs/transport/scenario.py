@@ -30,17 +30,40 @@ number a numpy scalar; a YAML file is read with YAML 1.2 floats (``mass: 1e3`` i
 ``arena``, ``object`` (with ``vertices``), ``robots`` and ``goal`` are required. Any other key,
 at any level, is an error. Validation (all ``ValueError``, naming the field and the problem):
 
-- the object and every polygon obstacle are simple polygons: at least 3 distinct vertices,
-  finite, no repeated consecutive vertex, area >= ``geometry.MIN_POLYGON_AREA``, no
-  self-intersection;
+- the object and every polygon obstacle are simple polygons: 3 to ``MAX_VERTICES`` (1000)
+  vertices, at least 3 distinct, finite, no repeated consecutive vertex (closer than
+  ``geometry.MIN_VERTEX_SEPARATION``, 1e-9 m), area >= ``geometry.MIN_POLYGON_AREA``
+  (1e-6 m^2), no self-intersection;
 - exactly ``N_ROBOTS`` robots; robot discs (radius ``robot_radius``) do not overlap each other
   (centres >= 2 R apart), the object, or any obstacle;
 - the robot discs, the object, the obstacles and the goal lie inside the arena;
 - the object does not intersect an obstacle, and neither does the goal pose: the object
   translated so that its centroid is at ``goal`` (same orientation) lies inside the arena and
   clear of every obstacle;
-- types and ranges: arena 2 positive numbers, radius > 0, mass > 0, density > 0,
-  friction >= 0, goal_tolerance > 0, poses of 3 finite numbers; not both mass and density;
+- the object's centroid does not start within ``goal_tolerance`` of the goal (an episode
+  would succeed before its first step);
+- types and ranges (numbers are real: not bool, not text; every one finite), each chosen so
+  that the physics stays finite, with its reason in the constant's docstring:
+
+  ============== ====================================== ===================================
+  field          accepted                               constant
+  ============== ====================================== ===================================
+  arena          2 numbers in (0, 1000] [m]             ``MAX_ARENA_SIDE``
+  object.mass    [1e-3, 1e5] [kg]                       ``OBJECT_MASS_RANGE``
+  object.density > 0 [kg/m^2], density x area in the    ``OBJECT_MASS_RANGE``
+                 mass range
+  friction       [0, 10] [-]                            ``OBJECT_FRICTION_RANGE``
+  vertices       3 to 1000 per polygon; the object and  ``MAX_VERTICES``
+                 obstacles inside the arena (so their
+                 extent is at most the arena's)
+  radius         > 0 [m], the disc inside the arena
+  goal_tolerance > 0 [m] and below the start distance
+                 from the object's centroid to the goal
+  robots         3 finite numbers x [m], y [m], theta
+                 [rad], discs inside the arena
+  ============== ====================================== ===================================
+
+  not both mass and density;
 - ``kind``, when given, is one of ``SCENARIO_KINDS`` and agrees with the polygon ("convex"
   only for a convex object, any other kind only for a concave one); when absent it is
   "convex" or "concave" from the geometry. ``corridor``, when given, is a polyline of at least
@@ -81,6 +104,25 @@ DEFAULT_DENSITY = 5.0
 DEFAULT_GOAL_TOLERANCE = 0.1
 """Success radius around the goal when the scenario gives none [m]."""
 N_ROBOTS = 3
+
+OBJECT_MASS_RANGE = (1e-3, 1e5)
+"""Accepted object mass [kg], given as ``mass`` or as ``density`` x area: 1 g (a paper cup) to
+100 t spans every object three 7.5 kg robots could push or fail to push, while Chipmunk's
+friction joint, which squares 1/m, gives NaN above about 1e150 kg (and loses its friction
+below about 1e-150 kg)."""
+OBJECT_FRICTION_RANGE = (0.0, 10.0)
+"""Accepted object-ground Coulomb coefficient [-]: 0 (an air table) to 10; real floor pairings
+lie below about 1.5 (rubber on concrete about 1), so more is a slip such as a percentage, and
+the bound keeps the friction force mu m g finite."""
+MAX_ARENA_SIDE = 1000.0
+"""Largest arena width or height [m]: a 1 km floor exceeds any lab or warehouse, and keeps
+float64 positions (resolution 1e-13 m there) far finer than the 1 mm contact slop. The least
+size is implied: the robots, the object and the goal pose must fit inside."""
+MAX_VERTICES = 1000
+"""Most vertices of the object or of a polygon obstacle [-]: a 1000-vertex star object costs
+0.12 s per reset (convex decomposition into 501 pieces, support radius) and 3x the step time
+of a square, while the observation sees the outline at only 16 points, so finer outlines add
+cost and no information."""
 
 RANDOM_KINDS = ("convex", "L", "T", "U", "notched")
 """Object shape families drawn by ``envs.transport.generator.random_scenario``."""
@@ -288,6 +330,16 @@ def _number(value: Any, field: str, *, minimum: Optional[float] = None,
     return value
 
 
+def _in_range(value: float, field: str, bounds: tuple[float, float], name: str, unit: str) -> float:
+    """``value``, or ValueError naming ``field`` unless it lies in ``bounds`` (the constant
+    ``name``, in ``unit``)."""
+    low, high = bounds
+    if not low <= value <= high:
+        unit = f" {unit}" if unit else ""
+        raise ValueError(f"{field} must lie in {name} [{low:g}, {high:g}]{unit}, got {value!r}")
+    return value
+
+
 def _vector(value: Any, field: str, length: int, what: str) -> tuple[float, ...]:
     if not _is_sequence(value) or len(value) != length:
         raise ValueError(f"{field} must be a list of {length} numbers ({what}), got {value!r}")
@@ -298,6 +350,8 @@ def _polygon(value: Any, field: str) -> tuple[tuple[float, float], ...]:
     """A validated simple polygon, counter-clockwise."""
     if not _is_sequence(value):
         raise ValueError(f"{field} must be a list of [x, y] vertices, got {value!r}")
+    if len(value) > MAX_VERTICES:
+        raise ValueError(f"{field} has {len(value)} vertices, more than MAX_VERTICES = {MAX_VERTICES}")
     points = [_vector(v, f"{field}[{i}]", 2, "x, y [m]") for i, v in enumerate(value)]
     problem = geometry.polygon_problem(points)
     if problem:
@@ -381,7 +435,13 @@ def _object_mass(obj: dict) -> Any:
         return obj["mass"]
     area = geometry.signed_area(_polygon(obj["vertices"], "object.vertices"))
     if "density" in obj:
-        return _number(obj["density"], "object.density", minimum=0.0) * area
+        density = _number(obj["density"], "object.density", minimum=0.0)
+        mass = density * area
+        low, high = OBJECT_MASS_RANGE
+        if not low <= mass <= high:
+            raise ValueError(f"object.density {density!r} kg/m^2 gives a mass of {mass:.6g} kg "
+                             f"(x area {area:.6g} m^2), outside OBJECT_MASS_RANGE [{low:g}, {high:g}] kg")
+        return mass
     return DEFAULT_DENSITY * area
 
 
@@ -397,9 +457,13 @@ def _validated(robot_radius: float, *, name: Any, arena: Any, object_vertices: A
     for i, side in enumerate(arena):
         if side <= 0:
             raise ValueError(f"arena[{i}] must be > 0 [m], got {side!r}")
+        if side > MAX_ARENA_SIDE:
+            raise ValueError(f"arena[{i}] must be at most MAX_ARENA_SIDE = {MAX_ARENA_SIDE:g} m, got {side!r}")
     vertices = _polygon(object_vertices, "object.vertices")
-    mass = _number(object_mass, "object.mass", minimum=0.0)
-    friction = _number(object_friction, "object.friction", minimum=0.0, strict=False)
+    mass = _in_range(_number(object_mass, "object.mass", minimum=0.0), "object.mass",
+                     OBJECT_MASS_RANGE, "OBJECT_MASS_RANGE", "kg")
+    friction = _in_range(_number(object_friction, "object.friction", minimum=0.0, strict=False),
+                         "object.friction", OBJECT_FRICTION_RANGE, "OBJECT_FRICTION_RANGE", "")
     object_shape = Polygon(vertices)
     bounds = object_shape.bounds
     if not _inside_arena(bounds, arena):
@@ -413,6 +477,11 @@ def _validated(robot_radius: float, *, name: Any, arena: Any, object_vertices: A
     centroid = geometry.polygon_centroid(vertices)
     goal = _parse_goal(goal, arena, object_shape, centroid, obstacles, obstacle_shapes)
     goal_tolerance = _number(goal_tolerance, "goal_tolerance", minimum=0.0)
+    start_distance = math.dist(centroid, goal)
+    if start_distance <= goal_tolerance:
+        raise ValueError(f"goal ({goal[0]:g}, {goal[1]:g}) is within goal_tolerance {goal_tolerance:g} m "
+                         f"of the object's start centroid ({centroid[0]:.6g}, {centroid[1]:.6g}), "
+                         f"{start_distance:.4g} m away: the episode would be over before it starts")
     corridor = _corridor(corridor, arena, centroid, goal)
     return Scenario(name=name, arena=arena, object_vertices=vertices, object_mass=mass,
                     object_friction=friction, robots=robots, obstacles=obstacles, goal=goal,
