@@ -8,10 +8,13 @@ a polygon obstacle of a scenario, and for each prints one line: ``CASE i`` befor
 raises ValueError at load, or ``OK i`` when the env resets and runs ``STEPS`` control steps
 with finite observations, rewards, state and world. Anything else (another exception, a
 non-finite value) prints ``FAIL i <why>``; an abort kills the process after its ``CASE`` line.
+``python -m tests.polygon_fuzz --scenario PATH`` runs the one scenario of the JSON file PATH
+the same way (case number 0).
 """
 
 from __future__ import annotations
 
+import json
 import math
 import sys
 
@@ -24,7 +27,8 @@ OBJECT_CENTRE = np.array([3.0, 3.0])
 OBSTACLE_CENTRE = np.array([7.0, 7.0])
 GOAL = [3.0, 6.0]
 SIZE = 1.2
-"""Largest circumradius [m] of a drawn polygon about its first vertex's centre of the draw."""
+"""Circumradius [m] of a drawn polygon about its place (OBJECT_CENTRE or OBSTACLE_CENTRE) at
+scale 1; most draws are scaled by 0.3-1, a fifth by 10^-3.5 to 1, 3% by 1.5-5 (too large)."""
 ROBOT_GAP = 0.01
 """Gap between a robot's disc and the drawn polygon's circumcircle at the start [m]."""
 
@@ -154,20 +158,28 @@ def run_case(env_factory, scenario: dict, rng: np.random.Generator) -> str:
     return "OK"
 
 
-def main(count: int, seed: int) -> None:
+def report(i: int, scenario: dict, rng: np.random.Generator) -> None:
+    """Print case ``i``'s ``CASE`` line, run it, print its result line."""
     from envs import transport_v0
 
+    print(f"CASE {i}", flush=True)
+    try:
+        result = run_case(lambda sc: transport_v0.parallel_env(scenario=sc), scenario, rng)
+    except Exception as error:  # noqa: BLE001 (reported, the test fails on it)
+        result = f"FAIL {type(error).__name__}: {error}"
+    print(f"{result.split(' ')[0]} {i} {result.partition(' ')[2]}".rstrip(), flush=True)
+
+
+def main(count: int, seed: int) -> None:
     rng = np.random.default_rng(seed)
     for i in range(count):
         poly = draw(rng)
-        scenario = scenario_for(poly, as_obstacle=bool(i % 2))
-        print(f"CASE {i}", flush=True)
-        try:
-            result = run_case(lambda sc: transport_v0.parallel_env(scenario=sc), scenario, rng)
-        except Exception as error:  # noqa: BLE001 (reported, the test fails on it)
-            result = f"FAIL {type(error).__name__}: {error}"
-        print(f"{result.split(' ')[0]} {i} {result.partition(' ')[2]}".rstrip(), flush=True)
+        report(i, scenario_for(poly, as_obstacle=bool(i % 2)), rng)
 
 
 if __name__ == "__main__":
-    main(int(sys.argv[1]), int(sys.argv[2]))
+    if sys.argv[1] == "--scenario":
+        with open(sys.argv[2], encoding="utf-8") as handle:
+            report(0, json.load(handle), np.random.default_rng(0))
+    else:
+        main(int(sys.argv[1]), int(sys.argv[2]))

@@ -270,6 +270,28 @@ INVALID = {
     "mass and density": (edited(**{"object.density": 5.0}),
                          r"object: give at most one of 'mass' and 'density'"),
     "friction negative": (edited(**{"object.friction": -0.1}), r"object\.friction must be >= 0"),
+    # Ranges that keep the physics finite (a 1e160 kg object or a density of 1e308 gave NaN
+    # observations on step 1; friction 1e300 is a slip).
+    "mass huge": (edited(**{"object.mass": 1e160}),
+                  r"object\.mass must lie in OBJECT_MASS_RANGE \[0\.001, 100000\] kg, got 1e\+160"),
+    "mass above 100 t": (edited(**{"object.mass": 1.0001e5}), r"object\.mass must lie in"),
+    "mass below 1 g": (edited(**{"object.mass": 9.9e-4}), r"object\.mass must lie in"),
+    "density huge": (edited(**{"object.mass": _DELETE, "object.density": 1e308}),
+                     r"object\.density 1e\+308 kg/m\^2 gives a mass of .* outside OBJECT_MASS_RANGE"),
+    "density tiny": (edited(**{"object.mass": _DELETE, "object.density": 1e-6}),
+                     r"object\.density 1e-06 kg/m\^2 gives a mass of 5e-07 kg"),
+    "friction huge": (edited(**{"object.friction": 1e300}),
+                      r"object\.friction must lie in OBJECT_FRICTION_RANGE \[0, 10\], got 1e\+300"),
+    "arena huge": (edited(arena=[6.0, 1001.0]), r"arena\[1\] must be at most MAX_ARENA_SIDE = 1000 m"),
+    "too many vertices": (edited(**{"object.vertices": [[2.5 + 1e-3 * i, 1.0] for i in range(1001)]}),
+                          r"object\.vertices has 1001 vertices, more than MAX_VERTICES = 1000"),
+    "obstacle too many vertices": (edited(**{"obstacles.1.vertices": [[4.5, 2.5]] * 1001}),
+                                   r"obstacles\[1\]\.vertices has 1001 vertices"),
+    "goal at the start": (edited(goal=[3.0, 1.25]),
+                          r"goal \(3, 1\.25\) is within goal_tolerance 0\.1 m of the object's start"),
+    "goal at the tolerance": (edited(goal=[3.0, 1.5], goal_tolerance=0.25),  # exactly 0.25 m away
+                              r"goal \(3, 1\.5\) is within goal_tolerance 0\.25 m"),
+    "tolerance reaching the goal": (edited(goal_tolerance=2.75), r"goal .* is within goal_tolerance 2\.75"),
     "tolerance zero": (edited(goal_tolerance=0.0), r"goal_tolerance must be > 0"),
     "goal of 3": (edited(goal=[3.0, 4.0, 0.0]), r"goal must be a list of 2"),
     "missing goal": (edited(goal=_DELETE), r"goal: missing required key"),
@@ -296,6 +318,19 @@ def test_base_scenario_is_valid():
     scenario = load(BASE)
     assert scenario.object_centroid == pytest.approx((3.0, 1.25))
     assert load(edited(corridor=[[3.0, 1.25], [3.0, 4.0]])).corridor == ((3.0, 1.25), (3.0, 4.0))
+
+
+def test_range_bounds_are_accepted():
+    # The ends of every range load (the table above fails just outside them).
+    assert load(edited(**{"object.mass": 1e-3})).object_mass == 1e-3
+    assert load(edited(**{"object.mass": 1e5})).object_mass == 1e5
+    assert load(edited(**{"object.friction": 0.0})).object_friction == 0.0
+    assert load(edited(**{"object.friction": 10.0})).object_friction == 10.0
+    assert load(edited(**{"object.mass": _DELETE, "object.density": 2e5})).object_mass == pytest.approx(1e5)
+    assert load(edited(arena=[1000.0, 1000.0])).arena == (1000.0, 1000.0)
+    assert load(edited(goal=[3.0, 1.3500001])).goal == (3.0, 1.3500001)  # just beyond 0.1 m
+    ring = [[3.0 + 0.4 * math.cos(a), 2.5 + 0.4 * math.sin(a)] for a in np.linspace(0, 2 * math.pi, 1000, endpoint=False)]
+    assert len(load(edited(**{"object.vertices": ring, "goal": [3.0, 4.2]})).object_vertices) == 1000
 
 
 @pytest.mark.parametrize("where, data, key", [
@@ -517,6 +552,13 @@ def test_random_params_kinds_restrict_the_draw():
     ({"bend_angle": (0.1, 2.0)}, r"bend_angle must not exceed pi/2"),
     ({"min_goal_distance": 5.0}, r"min_goal_distance <= max_goal_distance"),
     ({"max_tries": 0}, r"max_tries must be an integer >= 1"),
+    # The scenario's own ranges bound the draws, so that every draw loads.
+    ({"object_mass": (2.0, 1e6)}, r"object_mass must be a range 0\.001 <= low <= high <= 100000"),
+    ({"object_mass": (1e-6, 1.0)}, r"object_mass must be a range 0\.001 <= low"),
+    ({"object_friction": (0.3, 11.0)}, r"object_friction must be a range 0 <= low <= high <= 10"),
+    ({"arena": (6.0, 2000.0)}, r"arena must be 2 numbers in \(0, 1000\]"),
+    ({"convex_corners": (3, 1001)}, r"convex_corners must be a range 3 <= low <= high <= 1000"),
+    ({"goal_tolerance": 1.5}, r"goal_tolerance \(1\.5 m\) must be below min_goal_distance \(1\.5 m\)"),
 ])
 def test_random_params_validate(changes, pattern):
     with pytest.raises(ValueError, match=pattern):

@@ -22,8 +22,8 @@ from .world import PhysicsParams, World
 
 AGENTS = ("robot_0", "robot_1", "robot_2")
 ACTION_MODES = ("torque", "velocity")
-REAL_ACTION_KINDS = "fiu"
-"""NumPy dtype kinds an action may have: float, signed and unsigned int (see
+REAL_ACTION_KINDS = "fiub"
+"""NumPy dtype kinds an action may have: float, signed and unsigned int, bool (see
 ``TransportEnv.validate_action``)."""
 
 
@@ -88,8 +88,9 @@ class TransportEnv(ParallelEnv, EzPickle):
       +-``omega_max`` [rad/s] (the paper's 0.08 m/s, 0.62 rad/s), realised by the robot's
       firmware velocity servo (PI, critically damped with T = 50 ms, torque-saturated, with
       anti-windup; see ``World.step``).
-    NaN/inf actions, wrong shapes, actions that are not int or float (str, bytes, complex,
-    bool), unknown or missing agents raise (see ``step`` and ``validate_action``).
+    NaN/inf actions, wrong shapes, actions that are not real numbers (str, bytes, complex;
+    bools count as 0 and 1), unknown or missing agents raise (see ``step`` and
+    ``validate_action``).
 
     ## Observation Space
     An egocentric float32 vector per agent (robot frame: x forward, y to the left), always finite
@@ -309,7 +310,7 @@ class TransportEnv(ParallelEnv, EzPickle):
             RuntimeError: before ``reset()``, or after the episode has ended.
             KeyError: an unknown agent, or a live agent missing from ``actions``.
             ValueError: an action with a wrong shape, NaN/inf entries, or entries that are not
-                int or float (``validate_action``; the message names the agent).
+                real numbers (``validate_action``; the message names the agent).
         """
         if self._needs_reset or self.world is None:
             raise RuntimeError("step() called before reset(): call env.reset() first")
@@ -375,11 +376,12 @@ class TransportEnv(ParallelEnv, EzPickle):
     def validate_action(agent: str, action) -> np.ndarray:
         """``agent``'s action as a (2,) float array (not yet clipped), or ValueError naming the
         agent: the action must be 2 finite real numbers, an int or float array (or a list of
-        them). Strings and bytes (even "0.5"), complex numbers and booleans are rejected:
-        ``np.array(["0.5", "1"], dtype=float)`` would parse the text and a complex action would
-        lose its imaginary part, and an all-bool action (a mask passed by mistake) is not a
-        torque. A bool mixed with numbers in one list is converted by NumPy like the numbers
-        (True -> 1.0) before this check can see it. ``step`` and the AEC form
+        them). Strings and bytes (even "0.5") and complex numbers are rejected:
+        ``np.array(["0.5", "1"], dtype=float)`` would parse the text, and a complex action
+        would lose its imaginary part. Booleans are accepted as 0 and 1, NumPy's reading: in
+        ``step``'s one array of all three actions a bool is already a number, and telling it
+        apart would cost a per-agent check on every step; rejecting bools only here would make
+        the parallel and AEC forms disagree. ``step`` and the AEC form
         (``envs.transport.aec``) check each action with this one function."""
         try:
             a = np.asarray(action)
@@ -387,8 +389,8 @@ class TransportEnv(ParallelEnv, EzPickle):
             raise ValueError(f"{agent}: action is not a numeric array ({exc})") from None
         if a.dtype.kind not in REAL_ACTION_KINDS:
             raise ValueError(f"{agent}: action is not a numeric array of real numbers: {action!r} has "
-                             f"dtype {a.dtype} (int or float expected; str, bytes, complex and bool are "
-                             "rejected)")
+                             f"dtype {a.dtype} (int, float or bool expected; str, bytes and complex "
+                             "are rejected)")
         if a.shape != (2,):
             raise ValueError(f"{agent}: action has shape {a.shape}, expected (2,)")
         a = np.asarray(a, dtype=float)
