@@ -2,8 +2,8 @@
 
 ``python -m tests.polygon_fuzz COUNT SEED`` draws COUNT polygons from ``default_rng(SEED)``
 (stars of up to 500 vertices, near-degenerate slivers, collinear runs, repeated and nearly
-repeated points, spikes, shuffled rings, tiny and huge scales), uses each as the object and as
-a polygon obstacle of a scenario, and for each prints one line: ``CASE i`` before the attempt
+repeated points, spikes, shuffled rings, tiny and huge scales), uses each as the object (even
+cases) or as a polygon obstacle (odd cases) of a scenario, and for each prints one line: ``CASE i`` before the attempt
 (flushed, so that an abort names the case), then ``REJECTED i <message>`` when the scenario
 raises ValueError at load, or ``OK i`` when the env resets and runs ``STEPS`` control steps
 with finite observations, rewards, state and world. Anything else (another exception, a

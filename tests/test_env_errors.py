@@ -219,3 +219,40 @@ def test_aec_dead_agents_step_none():
         assert env.truncations[env.agent_selection]
         env.step(None)
     assert env.agents == []
+
+
+# ---------------------------------------------------------------------------- extreme scenarios
+
+PUSHED = {"arena": [6.0, 6.0],
+          "object": {"vertices": [[2.0, 2.0], [2.6, 2.0], [2.6, 2.6], [2.0, 2.6]], "mass": 3.0, "friction": 0.4},
+          "robots": [[1.84, 2.3, 0.0], [2.3, 1.84, np.pi / 2], [2.76, 2.3, np.pi]],  # 1 cm off the box
+          "obstacles": [{"center": [4.0, 4.0], "radius": 0.3}], "goal": [4.0, 2.3]}
+FAR = [[997.84, 998.3, 0.0], [998.3, 997.84, np.pi / 2], [998.76, 998.3, np.pi]]
+EXTREMES = {
+    "lightest": {"object": {**PUSHED["object"], "mass": 1e-3}},
+    "heaviest": {"object": {**PUSHED["object"], "mass": 1e5}},
+    "1000 kg": {"object": {**PUSHED["object"], "mass": 1e3}},
+    "frictionless": {"object": {**PUSHED["object"], "friction": 0.0}},
+    "heaviest, friction 10": {"object": {**PUSHED["object"], "mass": 1e5, "friction": 10.0}},
+    "lightest, friction 10": {"object": {**PUSHED["object"], "mass": 1e-3, "friction": 10.0}},
+    "dense": {"object": {"vertices": PUSHED["object"]["vertices"], "density": 2.5e5}},  # 90 t
+    "heading 1e300 rad": {"robots": [[1.84, 2.3, 1e300]] + PUSHED["robots"][1:]},
+    "1 mm^2 object": {"object": {"vertices": [[2.6, 2.3], [2.601, 2.3], [2.601, 2.301], [2.6, 2.301]], "mass": 3.0}},
+    "obstacle radius 1e-300 m": {"obstacles": [{"center": [1.84, 2.8], "radius": 1e-300}]},
+    "1 km arena, far corner": {"arena": [1000.0, 1000.0], "robots": FAR, "goal": [990.0, 990.0], "obstacles": [],
+                               "object": {"vertices": [[998.0, 998.0], [998.6, 998.0], [998.6, 998.6], [998.0, 998.6]]}},
+    "goal_tolerance 1e-300 m": {"goal_tolerance": 1e-300},
+}
+
+
+@pytest.mark.parametrize("mode", ["torque", "velocity"])
+@pytest.mark.parametrize("case", sorted(EXTREMES))
+def test_scenarios_at_the_ends_of_the_ranges_stay_finite(case, mode):
+    # Robots pushing into the object at full command for 5 s: every value stays finite.
+    env = transport_v0.parallel_env(scenario={**PUSHED, **EXTREMES[case]}, action_mode=mode)
+    env.reset(seed=0)
+    for _ in range(50):
+        obs, rewards, *_ = env.step({a: np.array([1.0, 0.3]) for a in env.agents})
+        assert all(np.isfinite(o).all() for o in obs.values()) and np.isfinite(list(rewards.values())).all()
+        assert np.isfinite(env.state()).all()
+        assert all(np.isfinite(v).all() for v in (*env.world.object_state(), *env.world.robot_state()))

@@ -3,10 +3,11 @@
 pymunk's shapes are convex, so a concave object (or polygon obstacle) is a union of convex
 pieces. ``convex_pieces`` computes them with Chipmunk's approximate convex decomposition
 (``cpPolylineConvexDecomposition``, tolerance 0) carried out here, step for step, in Python
-(``chipmunk_decomposition``): pymunk's C version recurses without bound on some valid polygons
-(a regular 242-vertex star with inner radius 0.07 of the outer one, at (7, 7) m: the
-recursion re-creates its own input and overflows the stack, a segmentation fault no Python code
-can catch). The port gives the same pieces, bit for bit, wherever the C version terminates
+(``chipmunk_decomposition``): pymunk's C version (pymunk 7.4) fails on some valid polygons
+with a segmentation fault no Python code can catch (a regular 300-vertex star of radii 1 and
+0.2 m centred at (7, 7) m, where a split gives back its own input and the recursion never
+ends; on other stars a Steiner point's index rounds past the last edge and is read out of
+bounds). The port gives the same pieces, bit for bit, wherever the C version terminates
 (tested), and reports non-termination instead of crashing. Its convex hulls are Chipmunk's own
 (``pymunk.autogeometry.to_convex_hull``, the function the C decomposition calls).
 

@@ -40,30 +40,28 @@ at any level, is an error. Validation (all ``ValueError``, naming the field and 
 - the object does not intersect an obstacle, and neither does the goal pose: the object
   translated so that its centroid is at ``goal`` (same orientation) lies inside the arena and
   clear of every obstacle;
-- the object's centroid does not start within ``goal_tolerance`` of the goal (an episode
-  would succeed before its first step);
-- types and ranges (numbers are real: not bool, not text; every one finite), each chosen so
-  that the physics stays finite, with its reason in the constant's docstring:
+- types and ranges: numbers are real (not bool, not text) and finite; not both mass and
+  density; each range keeps the physics finite and is what a robotics set-up could mean (the
+  constants' docstrings say more):
 
-  ============== ====================================== ===================================
-  field          accepted                               constant
-  ============== ====================================== ===================================
-  arena          2 numbers in (0, 1000] [m]             ``MAX_ARENA_SIDE``
-  object.mass    [1e-3, 1e5] [kg]                       ``OBJECT_MASS_RANGE``
-  object.density > 0 [kg/m^2], density x area in the    ``OBJECT_MASS_RANGE``
-                 mass range
-  friction       [0, 10] [-]                            ``OBJECT_FRICTION_RANGE``
-  vertices       3 to 1000 per polygon; the object and  ``MAX_VERTICES``
-                 obstacles inside the arena (so their
-                 extent is at most the arena's)
-  radius         > 0 [m], the disc inside the arena
-  goal_tolerance > 0 [m] and below the start distance
-                 from the object's centroid to the goal
-  robots         3 finite numbers x [m], y [m], theta
-                 [rad], discs inside the arena
-  ============== ====================================== ===================================
-
-  not both mass and density;
+  * ``arena``: 2 numbers in (0, ``MAX_ARENA_SIDE`` = 1000] m: a 1 km floor exceeds any lab or
+    warehouse; the least size is what the robots, object and goal pose need to fit inside.
+  * ``object.mass``: ``OBJECT_MASS_RANGE`` = [1e-3, 1e5] kg: 1 g to 100 t spans what three
+    7.5 kg robots could push or fail to; Chipmunk's friction joint gives NaN from ~1e150 kg.
+  * ``object.density``: > 0 kg/m^2 with density x area in ``OBJECT_MASS_RANGE``: the mass's
+    limits (the error names ``object.density``).
+  * ``object.friction``: ``OBJECT_FRICTION_RANGE`` = [0, 10]: 0 is an air table, real floors
+    stay below about 1.5, so more is a slip (a percentage?) and mu m g stays finite.
+  * vertices: 3 to ``MAX_VERTICES`` = 1000 per polygon: 1000 costs 0.12 s per reset, and the
+    observation sees the outline at 16 points only.
+  * object and obstacle extent: inside the arena (so at most its size), area >= 1e-6 m^2: a
+    1 mm^2 object still simulates; a smaller area is numerically a line.
+  * ``obstacles[i].radius``: > 0 m, the disc inside the arena: a static disc of any such size
+    simulates.
+  * ``goal_tolerance``: > 0 m and below the start distance from the object's centroid to the
+    goal: otherwise the episode would be over before its first step.
+  * ``robots[i]``: 3 numbers x, y [m] (the disc inside the arena), theta [rad] (any finite
+    heading);
 - ``kind``, when given, is one of ``SCENARIO_KINDS`` and agrees with the polygon ("convex"
   only for a convex object, any other kind only for a concave one); when absent it is
   "convex" or "concave" from the geometry. ``corridor``, when given, is a polyline of at least
