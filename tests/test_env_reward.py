@@ -43,10 +43,20 @@ def test_progress_term_is_weight_times_distance_decrease():
 
 
 def test_success_terminates_with_bonus():
-    # Goal within tolerance of the object's centroid (4.8-5.4 square: centroid 5.1, 5.1).
-    env = transport_v0.parallel_env(scenario=open_scenario(goal=[5.05, 5.1], goal_tolerance=0.1))
+    # Goal 0.15 m left of the object's centroid (4.8-5.4 square: centroid 5.1, 5.1), tolerance
+    # 0.1 m: robot_0 pushes the object 5 cm left (a goal within tolerance at the start is an
+    # invalid scenario, so success needs a push).
+    robots = [[5.6, 5.1, math.pi], [1.0, 2.5, 0.0], [1.0, 4.0, 0.0]]
+    env = transport_v0.parallel_env(scenario=open_scenario(goal=[4.95, 5.1], goal_tolerance=0.1, robots=robots),
+                                    action_mode="velocity")
     env.reset(seed=0)
-    _, rewards, terminations, truncations, infos = env.step(ZERO)
+    push = dict(ZERO, robot_0=np.array([1.0, 0.0]))
+    for _ in range(100):
+        _, rewards, terminations, truncations, infos = env.step(push)
+        if any(terminations.values()):
+            break
+        assert infos["robot_1"]["reward_success"] == 0.0 and env.agents
+    assert np.hypot(*(env.world.object_state()[0][:2] - [4.95, 5.1])) <= 0.1
     assert all(terminations.values()) and not any(truncations.values())
     assert all(info["is_success"] for info in infos.values())
     assert infos["robot_1"]["reward_success"] == RewardWeights().success
