@@ -22,10 +22,10 @@ from pymunk import autogeometry
 from shapely.geometry import Polygon
 
 from envs.transport import geometry
-from envs.transport.decomposition import PIECE_AREA_FRACTION, chipmunk_decomposition, convex_pieces
+from envs.transport.decomposition import PIECE_AREA_FRACTION, _split, chipmunk_decomposition, convex_pieces
 from envs.transport.generator import _concave_template
 from envs.transport.scenario import load_scenario
-from tests.polygon_fuzz import star
+from tests.polygon_fuzz import draw, star
 from tests.test_physics import SHAPES
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -78,6 +78,21 @@ def test_convex_pieces_of_a_clean_polygon_are_chipmunks():
         theirs = pymunk_pieces(vertices)
         assert len(theirs) > 1 and len(pieces) == len(theirs)
         assert all(np.array_equal(a, b) for a, b in zip(pieces, theirs))
+
+
+def test_port_follows_chipmunk_past_the_last_edge_of_the_input():
+    # The 96th fuzz draw of seed 1 (130 vertices: an L with points along its edges): its first
+    # Steiner point's index (count - 1) + t rounds up to count, and C reads the vertex after
+    # the last, which in pymunk's closed polyline is the first again (defined, reproduced).
+    rng = np.random.default_rng(1)
+    for _ in range(96):
+        poly = draw(rng)
+    vertices = np.array(geometry.as_counter_clockwise(poly))
+    points = [tuple(map(float, p)) for p in vertices]
+    hull = [(p.x, p.y) for p in autogeometry.to_convex_hull(points, 0.0)[:-1]]
+    assert len(vertices) == 130 and _split(points, hull, top=False) is None
+    mine, theirs = chipmunk_decomposition(vertices), pymunk_pieces(vertices)
+    assert len(mine) == len(theirs) and all(np.array_equal(a, b) for a, b in zip(mine, theirs))
 
 
 def test_port_reports_the_star_that_crashes_pymunk():

@@ -98,36 +98,40 @@ def chipmunk_decomposition(vertices: np.ndarray) -> Optional[list[np.ndarray]]:
     the hull's vertices, not closed) of the CCW polygon ``vertices`` [m], or None where the C
     version would not terminate or reads out of bounds (a split that gives back as much work
     as it removes, seen as more than ``8 N + 64`` sub-polygons for N vertices; a hull walk
-    that never closes; a Steiner point past the last edge).
+    that never closes; a sub-polygon's Steiner point past its last edge, see ``_split``).
     """
     points = [(float(x), float(y)) for x, y in vertices]
     budget = 8 * len(points) + 64
-    stack = [points]
+    stack = [(points, True)]  # (polygon, whether it is the input)
     pieces = []
     while stack:
         budget -= 1
         if budget < 0:
             return None
-        verts = stack.pop()
+        verts, top = stack.pop()
         count = len(verts)
         hull = [(p.x, p.y) for p in autogeometry.to_convex_hull(verts, 0.0)[:-1]]
-        split = _split(verts, hull) if len(hull) != count else (None, None)
+        split = _split(verts, hull, top) if len(hull) != count else (None, None)
         if split is None:
             return None
         sub1, sub2 = split
         if sub1 is None:
             pieces.append(np.array(hull, dtype=float))
         else:
-            stack.append(sub2)
-            stack.append(sub1)
+            stack.append((sub2, False))
+            stack.append((sub1, False))
     return pieces
 
 
-def _split(verts: list, hull: list):
+def _split(verts: list, hull: list, top: bool):
     """ApproximateConcaveDecomposition's cut of ``verts`` at its deepest notch: (sub1, sub2),
     or (None, None) where Chipmunk keeps the hull (no notch deeper than 0, or no Steiner
-    point), or None where its hull walk would not terminate or its Steiner point's index
-    (index + t, rounded) is past the last edge."""
+    point), or None where its hull walk would not terminate or it reads past the polygon.
+
+    The Steiner point's index, index + t, can round up to ``len(verts)``; C then reads the
+    vertex after the last: for the input polygon (``top``) that is the closing repeat of the
+    first vertex in pymunk's closed polyline (so Chipmunk's result is defined, and reproduced),
+    for a sub-polygon memory past its scratch array (undefined: None)."""
     count, hull_count = len(verts), len(hull)
     first = _loop_start(verts)
     # DeepestNotch(tol = 0)
@@ -174,10 +178,10 @@ def _split(verts: list, hull: list):
     if not feature >= 0.0:
         return None, None
     steiner_i = int(feature)
-    if steiner_i >= count:  # index + t rounded up past the last edge: C reads out of bounds
+    if steiner_i >= count and not top:
         return None
     t = feature - steiner_i
-    sa, sb = verts[steiner_i], verts[(steiner_i + 1) % count]
+    sa, sb = verts[steiner_i % count], verts[(steiner_i + 1) % count]
     steiner = (sa[0] * (1.0 - t) + sb[0] * t, sa[1] * (1.0 - t) + sb[1] * t)
     k = (steiner_i - notch_i + count) % count
     sub1 = [verts[(notch_i + i) % count] for i in range(k + 1)] + [steiner]
