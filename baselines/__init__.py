@@ -1,4 +1,4 @@
-"""Stable-Baselines3 baselines for ``transport_v0``: the centralized Gymnasium wrapper, the
+"""Stable-Baselines3 baselines for ``transport_v1``: the centralized Gymnasium wrapper, the
 parameter-shared VecEnv, the ``track`` task, behaviour cloning, and the training command.
 
 Importing this package registers the Gymnasium ids (without importing torch):

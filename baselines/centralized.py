@@ -37,7 +37,7 @@ class CentralTransportEnv(gymnasium.Env):
 
     ## Arguments
     ``task`` (``"transport"`` or ``"track"``), ``tracking`` (``TrackingWeights``, track only),
-    and every keyword of ``transport_v0.parallel_env`` (scenario, action_mode, max_cycles,
+    and every keyword of ``transport_v1.parallel_env`` (scenario, action_mode, max_cycles,
     render_mode, robot, physics, observation, reward)::
 
         import gymnasium, baselines

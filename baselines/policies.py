@@ -95,7 +95,7 @@ class LearnedPolicy:
     Args:
         model_path: ``final_model.zip``, ``best_model.zip`` or a checkpoint in a training folder,
             or any SB3 zip of one of ``SB3_ALGOS`` (with no config.yml beside it).
-        env: the ``transport_v0`` env it will act in (the ``track`` task reads its snapshot to
+        env: the ``transport_v1`` env it will act in (the ``track`` task reads its snapshot to
             run the planner, as during training); its action mode must be the model's.
         algo: if given, must match the model's algorithm (the evaluation's ``--policy``; for a
             plain zip, the one ``zip_algo`` reads, up to the SB3 class: bc loads a PPO zip).

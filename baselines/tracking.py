@@ -6,7 +6,7 @@ calculate, approach, transport, re-plan, back off) on the env's privileged snaps
 out each step's (3, 6) reference rows (x_w, y_w, theta_w, v_w, omega_w, vdot_w). The sliding-mode
 controllers that the expert would use on the same rows are ``ReferenceGenerator.smc_action``.
 
-``TrackingParallelEnv`` wraps a ``transport_v0`` ParallelEnv: every agent's observation gets
+``TrackingParallelEnv`` wraps a ``transport_v1`` ParallelEnv: every agent's observation gets
 ``REFERENCE_FIELDS`` appended (its reference expressed relative to the robot), and every
 agent's reward gets the tracking penalty ``TrackingWeights`` added to the team reward. It lives
 outside ``envs/`` because it depends on the planner (``controllers``).
@@ -57,7 +57,7 @@ class ReferenceGenerator:
     """The paper's planner as a reference source, one per env.
 
     Args:
-        env: a ``transport_v0`` env (parallel or wrapped); only ``env.unwrapped.snapshot()`` is read.
+        env: a ``transport_v1`` env (parallel or wrapped); only ``env.unwrapped.snapshot()`` is read.
         params: the expert's settings (planner, state machine, and the SMC preset of
             ``smc_action``).
 
@@ -140,7 +140,7 @@ class ReferenceGenerator:
 
 
 class TrackingParallelEnv(ParallelEnv):
-    """A ``transport_v0`` ParallelEnv with each robot's planner reference in its observation.
+    """A ``transport_v1`` ParallelEnv with each robot's planner reference in its observation.
 
     Observation: the base env's (71 entries by default) followed by ``REFERENCE_FIELDS`` (6),
     bounded by ``reference_bounds`` and clipped.

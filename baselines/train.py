@@ -1,4 +1,4 @@
-"""Train a Stable-Baselines3 agent on ``transport_v0``.
+"""Train a Stable-Baselines3 agent on ``transport_v1``.
 
     python -m baselines.train --algo ppo|sac|td3|bc|bc_ppo --task transport|track \\
         --scenario NAME|PATH --timesteps N --seed S --out DIR [--wrapper central|shared] \\
@@ -443,7 +443,7 @@ class _Parser(argparse.ArgumentParser):
 
 
 def main(argv=None) -> int:
-    parser = _Parser(description="Train an SB3 agent on transport_v0 (see the module docstring).")
+    parser = _Parser(description="Train an SB3 agent on transport_v1 (see the module docstring).")
     parser.add_argument("--algo", help=f"one of {', '.join(ALGOS)}")
     parser.add_argument("--task", default="transport", help=f"one of {', '.join(TASKS)}")
     parser.add_argument("--scenario", default="paper_convex", help="built-in name or scenario YAML path")

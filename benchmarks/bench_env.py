@@ -18,7 +18,7 @@ import time
 
 import numpy as np
 
-from envs import transport_v0
+from envs import transport_v1
 from envs.transport.env import ACTION_MODES
 from envs.transport.scenario_spec import ScenarioSpecError, resolve_scenario
 from envs.transport.world import World
@@ -26,7 +26,7 @@ from envs.transport.world import World
 
 def time_env(scenario: str, action_mode: str, steps: int, seed: int) -> float:
     """Env steps per second (auto-resetting on episode end)."""
-    env = transport_v0.parallel_env(scenario=scenario, action_mode=action_mode)
+    env = transport_v1.parallel_env(scenario=scenario, action_mode=action_mode)
     env.reset(seed=seed)
     rng = np.random.default_rng(seed)
     actions = rng.uniform(-1.0, 1.0, size=(steps, 3, 2)).astype(np.float32)
@@ -41,7 +41,7 @@ def time_env(scenario: str, action_mode: str, steps: int, seed: int) -> float:
 
 def time_raw(scenario: str, steps: int, seed: int) -> float:
     """Control periods per second of the raw loop (velocity set per robot per substep + step)."""
-    env = transport_v0.parallel_env(scenario=scenario)
+    env = transport_v1.parallel_env(scenario=scenario)
     env.reset(seed=seed)
     world = World(env.scenario, env.robot, env.physics)
     rng = np.random.default_rng(seed)

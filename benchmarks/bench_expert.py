@@ -25,7 +25,7 @@ import numpy as np
 
 from controllers.expert import ExpertPolicy
 from controllers.rollout import RolloutObserver, rollout
-from envs import transport_v0
+from envs import transport_v1
 from envs.transport.env import ACTION_MODES
 
 
@@ -68,7 +68,7 @@ class _StepTimer(RolloutObserver):
 def time_episode(scenario: str, seed: int, action_mode: str) -> dict:
     """One episode (``controllers.rollout.rollout``): per-step predict times [s], which steps
     planned, planning-call times [s], snapshot() times [s], success and step count."""
-    env = transport_v0.parallel_env(scenario=scenario, action_mode=action_mode)
+    env = transport_v1.parallel_env(scenario=scenario, action_mode=action_mode)
     policy = ExpertPolicy(env)
     timer = PlanTimer(policy)
     steps = _StepTimer(timer)

@@ -25,20 +25,20 @@ import time
 
 import numpy as np
 
-from envs import transport_v0
+from envs import transport_v1
 from envs.files import write_json
 from envs.transport.env import ACTION_MODES
 
 
 def soak(action_mode: str, steps: int, seed: int, max_cycles: int = 1000) -> dict:
     """One mode's soak (see the module docstring); a dict of plain numbers."""
-    env = transport_v0.parallel_env(scenario="random", action_mode=action_mode, max_cycles=max_cycles)
+    env = transport_v1.parallel_env(scenario="random", action_mode=action_mode, max_cycles=max_cycles)
     env.reset(seed=seed)
     rng = np.random.default_rng(seed)
     agents = env.possible_agents
     episodes, non_finite, exits, deepest, fastest, fastest_turn = 1, 0, 0, 0.0, 0.0, 0.0
     start = time.perf_counter()
-    for _ in range(steps):
+    for k in range(steps):
         actions = rng.uniform(-1.0, 1.0, (3, 2)).astype(np.float32)
         observations, rewards, _, _, _ = env.step({a: actions[i] for i, a in enumerate(agents)})
         world = env.world
@@ -54,7 +54,7 @@ def soak(action_mode: str, steps: int, seed: int, max_cycles: int = 1000) -> dic
         deepest = max(deepest, world.max_penetration())
         fastest = max(fastest, float(np.hypot(velocities[:, 0], velocities[:, 1]).max()))
         fastest_turn = max(fastest_turn, float(np.abs(rates).max()))
-        if not env.agents:
+        if not env.agents and k < steps - 1:
             env.reset()
             episodes += 1
     elapsed = time.perf_counter() - start

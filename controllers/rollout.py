@@ -1,4 +1,4 @@
-"""The one episode loop: a policy (``controllers.policy.Policy``) acting on a ``transport_v0``
+"""The one episode loop: a policy (``controllers.policy.Policy``) acting on a ``transport_v1``
 ParallelEnv from a seeded reset, with hooks for what a caller records.
 
 Every rollout in the project goes through ``rollout``: the evaluation (``experiments.evaluate``),

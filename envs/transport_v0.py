@@ -1,37 +1,9 @@
-"""transport_v0: three differential-drive robots transport a convex or concave object.
+"""transport_v0 was retired: its physics let static friction creep and traction slip, and had no
+motor curve. Use ``envs.transport_v1`` (same API; see the Version History of
+``envs.transport.env.TransportEnv``). Results from v0 and v1 are not comparable."""
 
-The versioned face of the environment (see ``envs.transport.env.TransportEnv`` for the full
-contract)::
-
-    from envs import transport_v0
-    from envs.transport.generator import RandomScenarioParams
-    env = transport_v0.parallel_env(scenario="paper_concave", action_mode="torque")
-    aec = transport_v0.env(scenario="random")
-    few = transport_v0.parallel_env(scenario="random", generator=RandomScenarioParams(max_obstacles=1))
-"""
-
-from __future__ import annotations
-
-from pettingzoo.utils import wrappers
-
-from .transport.aec import TransportAEC
-from .transport.env import TransportEnv
-
-__all__ = ["env", "parallel_env", "raw_env", "TransportEnv"]
-
-
-def raw_env(**kwargs) -> TransportEnv:
-    """The unwrapped parallel env (``TransportEnv``)."""
-    return TransportEnv(**kwargs)
-
-
-def parallel_env(**kwargs) -> TransportEnv:
-    """The PettingZoo ParallelEnv (the native form of this environment)."""
-    return raw_env(**kwargs)
-
-
-def env(**kwargs):
-    """The AEC form: ``parallel_to_aec`` of the parallel env (``TransportAEC``, which checks
-    each action on its own turn: a bad one raises naming the agent and changes nothing), with
-    PettingZoo's order-enforcing wrapper (errors on step before reset, etc.)."""
-    return wrappers.OrderEnforcingWrapper(TransportAEC(raw_env(**kwargs)))
+raise ImportError(
+    "envs.transport_v0 was retired when the physics changed (round 3: static friction, traction, motor "
+    "curve, limit-surface friction, contact coefficient, velocity servo); use `from envs import transport_v1`, "
+    "which has the same API. Results from v0 and v1 are not comparable."
+)

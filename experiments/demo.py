@@ -17,7 +17,7 @@ import sys
 
 import numpy as np
 
-from envs import transport_v0
+from envs import transport_v1
 from envs.transport.scenario_spec import resolve_scenario
 from experiments.evaluate import FIXED_POLICIES, UsageError, make_policy, run_episode
 
@@ -26,7 +26,7 @@ def run(scenario: str, policy_name: str, steps: int, seed: int, out: pathlib.Pat
     import imageio.v3 as iio
 
     spec = resolve_scenario(scenario)  # ScenarioSpecError (a ValueError) names a bad spec
-    env = transport_v0.parallel_env(scenario=spec.spec, action_mode="torque", render_mode="rgb_array", max_cycles=steps)
+    env = transport_v1.parallel_env(scenario=spec.spec, action_mode="torque", render_mode="rgb_array", max_cycles=steps)
     policy = make_policy(policy_name, env, seed, None)
     frames: list = []
     summary = {"policy": policy_name, **run_episode(env, policy, seed, frames)}

@@ -78,7 +78,7 @@ from controllers.rollout import FrameRecorder, PoseRecorder, RenderText, StepLim
 from baselines.policies import LOADABLE_ALGOS
 from baselines.tasks import TASKS
 from baselines.train import WRAPPERS
-from envs import transport_v0
+from envs import transport_v1
 from envs.files import progress_bar
 from envs.transport.env import ACTION_MODES
 from envs.transport.randomization import RANDOMIZATION_PRESETS
@@ -233,7 +233,7 @@ def evaluate(policy_name: str | None, scenario: str, episodes: int, seed: int, a
         raise UsageError(f"scenario {exc}") from None
     if action_mode is None:
         action_mode = _model_action_mode(model)
-    env = transport_v0.parallel_env(scenario=spec.spec, action_mode=action_mode,
+    env = transport_v1.parallel_env(scenario=spec.spec, action_mode=action_mode,
                                     render_mode="rgb_array" if render else None, randomization=randomization)
     policy = make_policy(policy_name, env, seed, model, task, wrapper)
     if policy_name is None:

@@ -428,9 +428,9 @@ def _fixed_label(exp, name: str) -> str | None:
 
 def _world(exp, sc):
     """The reset snapshot of the first evaluation episode (obstacles, arena, goal, robot radius)."""
-    from envs import transport_v0
+    from envs import transport_v1
 
-    env = transport_v0.parallel_env(scenario=sc.spec, action_mode=exp.action_mode)
+    env = transport_v1.parallel_env(scenario=sc.spec, action_mode=exp.action_mode)
     try:
         env.reset(seed=sc.seeds[0])
         return env.unwrapped.snapshot()

@@ -352,11 +352,11 @@ def run_expert_episode(scenario: str, action_mode: str = "torque", seed: int = E
     (success or the env's max_cycles), or ``transport_steps`` control steps after the first
     transport start when given."""
     from controllers.expert import ExpertPolicy
-    from envs import transport_v0
+    from envs import transport_v1
 
     if transport_steps is not None and transport_steps < 1:
         raise ValueError(f"transport_steps must be >= 1 or None, got {transport_steps!r}")
-    env = transport_v0.parallel_env(scenario=scenario, action_mode=action_mode)
+    env = transport_v1.parallel_env(scenario=scenario, action_mode=action_mode)
     policy = ExpertPolicy(env)
     run = rollout(env, policy, seed, [_TransportStop(policy, transport_steps)])
     env.close()

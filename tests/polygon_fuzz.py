@@ -160,11 +160,11 @@ def run_case(env_factory, scenario: dict, rng: np.random.Generator) -> str:
 
 def report(i: int, scenario: dict, rng: np.random.Generator) -> None:
     """Print case ``i``'s ``CASE`` line, run it, print its result line."""
-    from envs import transport_v0
+    from envs import transport_v1
 
     print(f"CASE {i}", flush=True)
     try:
-        result = run_case(lambda sc: transport_v0.parallel_env(scenario=sc), scenario, rng)
+        result = run_case(lambda sc: transport_v1.parallel_env(scenario=sc), scenario, rng)
     except Exception as error:  # noqa: BLE001 (reported, the test fails on it)
         result = f"FAIL {type(error).__name__}: {error}"
     print(f"{result.split(' ')[0]} {i} {result.partition(' ')[2]}".rstrip(), flush=True)

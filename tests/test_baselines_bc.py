@@ -27,7 +27,7 @@ from baselines.tasks import make_parallel
 from baselines.train import TrainConfig, load_hyperparams, train
 from controllers.expert import ExpertPolicy
 from controllers.policy import RandomPolicy
-from envs import transport_v0
+from envs import transport_v1
 from experiments import evaluate
 from tests.test_baselines_train import built_once  # trains the clone once for all xdist workers
 
@@ -155,7 +155,10 @@ def test_behaviour_clone_fits_expert_velocity_commands():
     from baselines.centralized import CentralTransportEnv
 
     torch.set_num_threads(1)
-    data = collect_demonstrations(factory(scenario="paper_convex", mode="velocity"), steps=2000, seed=500, noise=0.2)
+    # Noise 0.1: with 0.2 the velocity-mode expert re-plans on object drift under the round-3
+    # physics (about 127 s per episode instead of 77 s), and the clone then fits 0.32 of the
+    # initial loss instead of 0.06; with 0.1 it needs no re-plan (three 77 s episodes).
+    data = collect_demonstrations(factory(scenario="paper_convex", mode="velocity"), steps=2100, seed=500, noise=0.1)
     episodes = len(data["episode_seeds"])
     assert episodes == 3 and data["episode_success"].all()
     model = ppo_for(lambda: CentralTransportEnv(scenario="paper_convex", action_mode="velocity"))
@@ -172,7 +175,7 @@ def test_behaviour_clone_fits_expert_velocity_commands():
     assert [row[0] for row in logged] == list(range(30))
     constant = float(np.mean((act[val] - act[~val].mean(axis=0)) ** 2))  # the best input-blind answer
     final = history["val_loss"][-1]
-    # Measured with init seeds 0-2: final / initial 0.065-0.075 (0.2 leaves a ~3x margin).
+    # Measured with init seeds 0-2: final / initial 0.059-0.061 (0.2 leaves a ~3x margin).
     assert final < 0.2 * history["initial_val_loss"] and final < 0.25 * constant
     assert history["train_loss"][-1] < 0.2 * history["train_loss"][0]
     with torch.no_grad():
@@ -198,8 +201,8 @@ HORIZON = 1500  # steps (150 s); the expert needs about 700 on paper_convex
 
 @pytest.fixture(scope="module")
 def track_clone(tmp_path_factory):
-    """bc on the ``track`` task, shared wrapper, velocity mode: 3000 expert steps (5 noisy
-    paper_convex episodes) and the built-in BC settings (30 epochs)."""
+    """bc on the ``track`` task, shared wrapper, velocity mode: 3000 expert steps (3 noisy
+    paper_convex episodes of 127-152 s, 4068 steps) and the built-in BC settings (30 epochs)."""
     hp = load_hyperparams("bc", "track", "shared")
     cfg = TrainConfig("bc", "track", "paper_convex", 3000, 0, "shared", "velocity", hp)
     out = built_once(tmp_path_factory, "baselines-bc-track", lambda folder: train(cfg, folder / "run", progress_bar=False))
@@ -226,7 +229,7 @@ def goal_progress(env, policy, horizon=HORIZON) -> float:
 def test_bc_run_records_a_falling_validation_loss(track_clone):
     cfg, out, result = track_clone
     bc = json.loads((out / "bc.json").read_text())
-    assert bc["demo_episodes"] == 5 and bc["demo_success_rate"] == 1.0 and bc["demo_steps"] >= 3000
+    assert bc["demo_episodes"] == 3 and bc["demo_success_rate"] == 1.0 and bc["demo_steps"] >= 3000
     assert len(bc["val_loss"]) == 30 and bc["train_rows"] + bc["val_rows"] == 3 * bc["demo_steps"]
     assert bc["val_rows"] > 0
     # Measured with seeds 0-4: final / initial 0.007-0.02 (0.1 leaves a 5x margin).
@@ -238,7 +241,7 @@ def test_bc_run_records_a_falling_validation_loss(track_clone):
 @pytest.mark.slow
 def test_cloned_controller_moves_the_object_and_random_does_not(track_clone):
     _, out, _ = track_clone
-    env = transport_v0.parallel_env(scenario="paper_convex", action_mode="velocity")
+    env = transport_v1.parallel_env(scenario="paper_convex", action_mode="velocity")
     env.reset(seed=0)
     start = env.unwrapped.snapshot()
     distance = float(np.hypot(*(start.goal - start.object_pose[:2])))

@@ -27,10 +27,10 @@ from baselines.shared import SharedVecEnv
 from baselines.tasks import make_parallel
 from baselines.tracking import REFERENCE_FIELDS, TrackingParallelEnv, TrackingWeights
 from controllers.expert import PHASES, ExpertPolicy
-from envs import transport_v0
+from envs import transport_v1
 from envs.transport.env import ACTION_MODES, REWARD_INFO_KEYS
 
-BASE_DIM = 71  # the per-agent observation of transport_v0 (the TransportEnv docstring's table)
+BASE_DIM = 71  # the per-agent observation of transport_v1 (the TransportEnv docstring's table)
 AGENTS = ("robot_0", "robot_1", "robot_2")
 
 
@@ -134,7 +134,7 @@ def test_central_env_truncates_and_rejects_bad_actions():
 def test_shared_rows_are_the_agents_of_each_game():
     games = 2
     venv = SharedVecEnv(games, scenario="random", action_mode="velocity")
-    refs = [transport_v0.parallel_env(scenario="random", action_mode="velocity") for _ in range(games)]
+    refs = [transport_v1.parallel_env(scenario="random", action_mode="velocity") for _ in range(games)]
     assert venv.num_envs == 3 * games
     assert venv.observation_space == refs[0].observation_space("robot_0")
     assert venv.action_space == refs[0].action_space("robot_0")
@@ -160,7 +160,7 @@ def test_shared_rows_are_the_agents_of_each_game():
 
 def test_shared_auto_reset_on_truncation_keeps_the_terminal_observation():
     venv = SharedVecEnv(1, scenario="random", max_cycles=4)
-    ref = transport_v0.parallel_env(scenario="random", max_cycles=4)
+    ref = transport_v1.parallel_env(scenario="random", max_cycles=4)
     venv.seed(5)
     first = venv.reset()
     ref.reset(seed=5)
@@ -221,7 +221,7 @@ def test_shared_seeding_is_reproducible_over_auto_resets():
 
 def test_shared_rejects_agents_with_different_spaces():
     def odd(kind):
-        env = transport_v0.parallel_env(scenario="paper_convex")
+        env = transport_v1.parallel_env(scenario="paper_convex")
         own = getattr(env, kind)
         setattr(env, kind, lambda agent: spaces.Box(-1.0, 1.0, (5,), dtype=np.float32) if agent == "robot_2" else own(agent))
         return env
@@ -258,7 +258,7 @@ def test_make_parallel_arguments():
     with pytest.raises(TypeError, match="only for task='track'"):
         make_parallel("transport", tracking=TrackingWeights())
     with pytest.raises(TypeError, match="TrackingWeights"):
-        TrackingParallelEnv(transport_v0.parallel_env(), weights={"position": 1.0})
+        TrackingParallelEnv(transport_v1.parallel_env(), weights={"position": 1.0})
     for bad in ({"position": -1.0}, {"heading": math.nan}):
         with pytest.raises(ValueError, match="TrackingWeights"):
             TrackingWeights(**bad)
@@ -266,7 +266,7 @@ def test_make_parallel_arguments():
 
 def test_tracking_observation_is_the_base_one_plus_the_reference():
     track = make_parallel("track", scenario="random", action_mode="torque")
-    base = transport_v0.parallel_env(scenario="random", action_mode="torque")
+    base = transport_v1.parallel_env(scenario="random", action_mode="torque")
     space = track.observation_space("robot_0")
     assert space.shape == (BASE_DIM + 6,) and len(REFERENCE_FIELDS) == 6
     assert np.array_equal(space.low[:BASE_DIM], base.observation_space("robot_0").low)
@@ -298,7 +298,7 @@ def test_tracking_observation_is_the_base_one_plus_the_reference():
 def test_tracking_reward_is_the_team_reward_minus_the_penalty():
     weights = TrackingWeights(position=3.0, heading=0.5)  # not the defaults: the weights are used
     track = make_parallel("track", tracking=weights, scenario="paper_concave", action_mode="velocity")
-    base = transport_v0.parallel_env(scenario="paper_concave", action_mode="velocity")
+    base = transport_v1.parallel_env(scenario="paper_concave", action_mode="velocity")
     track.reset(seed=0)
     base.reset(seed=0)
     rng = np.random.default_rng(3)

@@ -28,7 +28,7 @@ from baselines import train as T
 from baselines.centralized import CentralTransportEnv
 from baselines.policies import LearnedPolicy
 from baselines.shared import SharedVecEnv
-from envs import transport_v0
+from envs import transport_v1
 from experiments import evaluate
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -204,7 +204,7 @@ def test_learned_policy_feeds_the_model_its_training_layout(runs, name):
     """The evaluation adapter, on the base env's (3, 71) rows, returns what the model answers on
     the wrapper's observation of the same state (for track: with the planner's reference)."""
     cfg, out, _ = runs.get(name)
-    env = transport_v0.parallel_env(**cfg.env_kwargs())
+    env = transport_v1.parallel_env(**cfg.env_kwargs())
     policy = LearnedPolicy(out / "final_model.zip", env, algo=cfg.algo)
     wrapped = (CentralTransportEnv(task=cfg.task, **cfg.env_kwargs()) if cfg.wrapper == "central"
                else SharedVecEnv(1, task=cfg.task, **cfg.env_kwargs()))
@@ -450,7 +450,7 @@ def test_learned_policy_errors(runs, tmp_path, capsys):
 def test_checkpoints_load_with_their_folders_config(runs):
     cfg, out, _ = runs.get("ppo-central-transport")
     _, checkpoint = T.latest_checkpoint(out)
-    env = transport_v0.parallel_env(**cfg.env_kwargs())
+    env = transport_v1.parallel_env(**cfg.env_kwargs())
     policy = LearnedPolicy(checkpoint, env)
     assert policy.config == cfg and policy.model.num_timesteps == int(checkpoint.name.split("_")[2])
 

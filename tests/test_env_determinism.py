@@ -10,7 +10,7 @@ import textwrap
 import numpy as np
 import pytest
 
-from envs import transport_v0
+from envs import transport_v1
 from envs.transport import world as world_module
 from envs.transport.generator import DEFAULT_RANDOM_PARAMS, RandomScenarioParams, random_scenario
 from envs.transport.world import World
@@ -35,8 +35,8 @@ def rollout(env, seed: int, steps: int, action_seed: int = 123):
 @pytest.mark.parametrize("mode", ACTION_MODES)
 @pytest.mark.parametrize("scenario", ["paper_concave", "random"])
 def test_same_seed_same_episode_bitwise(scenario, mode):
-    a = rollout(transport_v0.parallel_env(scenario=scenario, action_mode=mode), seed=7, steps=600)
-    b = rollout(transport_v0.parallel_env(scenario=scenario, action_mode=mode), seed=7, steps=600)
+    a = rollout(transport_v1.parallel_env(scenario=scenario, action_mode=mode), seed=7, steps=600)
+    b = rollout(transport_v1.parallel_env(scenario=scenario, action_mode=mode), seed=7, steps=600)
     assert len(a[1]) == 600
     assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
     # And the robots did move (so equality is not trivial).
@@ -44,7 +44,7 @@ def test_same_seed_same_episode_bitwise(scenario, mode):
 
 
 def test_random_scenario_depends_on_seed_only():
-    env = transport_v0.parallel_env(scenario="random")
+    env = transport_v1.parallel_env(scenario="random")
     env.reset(seed=1)
     first = env.scenario
     env.reset(seed=2)
@@ -57,7 +57,7 @@ def test_random_scenario_depends_on_seed_only():
 
 def test_generator_params_shape_every_reset_and_survive_pickling():
     params = RandomScenarioParams(kinds=("L",), max_obstacles=0, arena=(5.0, 4.0))
-    env = transport_v0.parallel_env(scenario="random", generator=params)
+    env = transport_v1.parallel_env(scenario="random", generator=params)
     assert env.generator_params is params
     for seed in range(3):
         env.reset(seed=seed)
@@ -70,21 +70,21 @@ def test_generator_params_shape_every_reset_and_survive_pickling():
     b = rollout(clone, seed=4, steps=30)
     assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
     # Without the argument the env draws from DEFAULT_RANDOM_PARAMS, as random_scenario does.
-    default = transport_v0.parallel_env(scenario="random")
+    default = transport_v1.parallel_env(scenario="random")
     assert default.generator_params == DEFAULT_RANDOM_PARAMS
     default.reset(seed=0)
     assert default.scenario == random_scenario(np.random.default_rng(0), robot_radius=default.robot.radius)
 
 
 def test_reset_is_a_fresh_start():
-    env = transport_v0.parallel_env(scenario="paper_convex")
+    env = transport_v1.parallel_env(scenario="paper_convex")
     a = rollout(env, seed=0, steps=50)
     b = rollout(env, seed=0, steps=50)  # same env object, reset again
     assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
 
 
 def test_pickle_round_trip_in_process():
-    env = transport_v0.parallel_env(scenario="random", action_mode="velocity")
+    env = transport_v1.parallel_env(scenario="random", action_mode="velocity")
     rollout(env, seed=3, steps=20)  # a used env pickles as its constructor arguments
     clone = pickle.loads(pickle.dumps(env))
     assert clone.action_mode == "velocity"
@@ -97,9 +97,9 @@ def test_pickle_round_trip_through_subprocess(tmp_path):
     path = tmp_path / "env.pkl"
     script = textwrap.dedent(f"""
         import pickle, numpy as np
-        from envs import transport_v0
+        from envs import transport_v1
         from tests.test_env_determinism import rollout
-        env = transport_v0.parallel_env(scenario="random", action_mode="torque", max_cycles=500)
+        env = transport_v1.parallel_env(scenario="random", action_mode="torque", max_cycles=500)
         with open({str(path)!r}, "wb") as f:
             pickle.dump(env, f)
         obs, rew = rollout(env, seed=11, steps=150)
@@ -129,7 +129,7 @@ def _world_trajectory(env, fast: bool, velocity_mode: bool, steps: int = 200):
 @pytest.mark.parametrize("velocity_mode", [False, True])
 def test_fast_physics_path_equals_public_api(velocity_mode, monkeypatch):
     assert world_module.FAST_PATH_PROBLEM is None, world_module.FAST_PATH_PROBLEM
-    env = transport_v0.parallel_env(scenario="paper_concave")
+    env = transport_v1.parallel_env(scenario="paper_concave")
     env.reset(seed=0)
     fast_world, fast = _world_trajectory(env, True, velocity_mode)
     assert fast_world.fast

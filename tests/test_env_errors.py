@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from envs import transport_v0
+from envs import transport_v1
 from envs.transport.env import TransportEnv
 from envs.transport.generator import DEFAULT_RANDOM_PARAMS, RandomScenarioParams
 from tests.conftest import open_scenario
@@ -40,8 +40,8 @@ BAD = [
 @pytest.mark.parametrize("mode", ["torque", "velocity"])
 @pytest.mark.parametrize("name,actions,error,match", BAD, ids=[b[0] for b in BAD])
 def test_bad_action_raises_and_leaves_state_untouched(name, actions, error, match, mode):
-    env = transport_v0.parallel_env(scenario="paper_concave", action_mode=mode)
-    twin = transport_v0.parallel_env(scenario="paper_concave", action_mode=mode)
+    env = transport_v1.parallel_env(scenario="paper_concave", action_mode=mode)
+    twin = transport_v1.parallel_env(scenario="paper_concave", action_mode=mode)
     for e in (env, twin):
         e.reset(seed=0)
         e.step(GOOD)
@@ -57,7 +57,7 @@ def test_bad_action_raises_and_leaves_state_untouched(name, actions, error, matc
 
 
 def test_step_before_reset_raises():
-    env = transport_v0.parallel_env()
+    env = transport_v1.parallel_env()
     with pytest.raises(RuntimeError, match="before reset"):
         env.step(GOOD)
     with pytest.raises(RuntimeError, match="before reset"):
@@ -65,7 +65,7 @@ def test_step_before_reset_raises():
 
 
 def test_step_after_episode_end_raises():
-    env = transport_v0.parallel_env(scenario="paper_convex", max_cycles=3)
+    env = transport_v1.parallel_env(scenario="paper_convex", max_cycles=3)
     env.reset(seed=0)
     for _ in range(3):
         _, _, _, truncations, _ = env.step(GOOD)
@@ -77,7 +77,7 @@ def test_step_after_episode_end_raises():
 
 
 def test_non_dict_actions_rejected():
-    env = transport_v0.parallel_env()
+    env = transport_v1.parallel_env()
     env.reset(seed=0)
     with pytest.raises(TypeError, match="dict"):
         env.step([GOOD["robot_0"]] * 3)
@@ -85,31 +85,31 @@ def test_non_dict_actions_rejected():
 
 def test_invalid_scenario_raises_at_construction():
     with pytest.raises(ValueError, match="robots"):
-        transport_v0.parallel_env(scenario=open_scenario(robots=[[1.0, 1.0, 0.0], [1.1, 1.0, 0.0], [1.0, 4.0, 0.0]]))
+        transport_v1.parallel_env(scenario=open_scenario(robots=[[1.0, 1.0, 0.0], [1.1, 1.0, 0.0], [1.0, 4.0, 0.0]]))
     with pytest.raises(ValueError, match="unknown key"):
-        transport_v0.parallel_env(scenario={**open_scenario(), "wind": 3})
+        transport_v1.parallel_env(scenario={**open_scenario(), "wind": 3})
     with pytest.raises(ValueError):
-        transport_v0.parallel_env(scenario="no_such_scenario")
+        transport_v1.parallel_env(scenario="no_such_scenario")
 
 
 def test_generator_params_are_checked_and_need_the_random_scenario():
     with pytest.raises(TypeError, match="generator must be a RandomScenarioParams or None, got dict"):
-        transport_v0.parallel_env(scenario="random", generator={"max_obstacles": 0})
+        transport_v1.parallel_env(scenario="random", generator={"max_obstacles": 0})
     # Given with a fixed scenario they would be silently unused: an error instead.
     with pytest.raises(ValueError, match="generator params apply only to scenario='random'.*'paper_convex'"):
-        transport_v0.parallel_env(scenario="paper_convex", generator=RandomScenarioParams())
+        transport_v1.parallel_env(scenario="paper_convex", generator=RandomScenarioParams())
     with pytest.raises(ValueError, match="generator params apply only.*a dict"):
-        transport_v0.parallel_env(scenario=open_scenario(), generator=DEFAULT_RANDOM_PARAMS)
+        transport_v1.parallel_env(scenario=open_scenario(), generator=DEFAULT_RANDOM_PARAMS)
     # Bad params fail in their own dataclass, naming the field.
     with pytest.raises(ValueError, match="RandomScenarioParams.max_obstacles"):
-        transport_v0.parallel_env(scenario="random", generator=RandomScenarioParams(max_obstacles=-1))
+        transport_v1.parallel_env(scenario="random", generator=RandomScenarioParams(max_obstacles=-1))
 
 
 def test_int_float32_and_list_actions_are_accepted_with_the_same_bits():
     # The fast path no longer converts with dtype=float (which parsed text): real-number
     # actions of any int or float dtype give exactly the float64 step they gave before.
-    env = transport_v0.parallel_env(scenario="paper_concave")
-    twin = transport_v0.parallel_env(scenario="paper_concave")
+    env = transport_v1.parallel_env(scenario="paper_concave")
+    twin = transport_v1.parallel_env(scenario="paper_concave")
     env.reset(seed=0)
     twin.reset(seed=0)
     f32 = {a: np.array([0.3, -0.7], dtype=np.float32) for a in GOOD}
@@ -149,7 +149,7 @@ def aec_run(bad=None, cycles=6, mode="torque"):
     """Steps ``cycles`` full cycles of GOOD on the AEC env; ``bad`` = (cycle, agent, action)
     is tried first on that turn, must raise naming the agent and change nothing. Returns the
     trajectory (observations, rewards, terminations per turn) as bytes and numbers."""
-    env = transport_v0.env(scenario="paper_concave", action_mode=mode)
+    env = transport_v1.env(scenario="paper_concave", action_mode=mode)
     env.reset(seed=3)
     trajectory = []
     for cycle in range(cycles):
@@ -187,7 +187,7 @@ def test_aec_nan_raises_on_its_own_turn_and_the_episode_goes_on(agent, mode):
 def test_aec_rejects_bad_actions_on_their_turn(name, action, match):
     clean = aec_run(cycles=3)
     assert aec_run(bad=(1, "robot_1", action), cycles=3) == clean
-    env = transport_v0.env(scenario="paper_convex")
+    env = transport_v1.env(scenario="paper_convex")
     env.reset(seed=0)
     with pytest.raises(ValueError, match=f"robot_0: .*{match}"):
         env.step(action)
@@ -195,8 +195,8 @@ def test_aec_rejects_bad_actions_on_their_turn(name, action, match):
 
 def test_aec_stores_a_copy_of_the_checked_action():
     # Changing the caller's array after its turn cannot poison the joint action.
-    env = transport_v0.env(scenario="paper_concave")
-    twin = transport_v0.env(scenario="paper_concave")
+    env = transport_v1.env(scenario="paper_concave")
+    twin = transport_v1.env(scenario="paper_concave")
     for e in (env, twin):
         e.reset(seed=0)
     action = np.array([0.3, -0.2])
@@ -210,7 +210,7 @@ def test_aec_stores_a_copy_of_the_checked_action():
 
 
 def test_aec_dead_agents_step_none():
-    env = transport_v0.env(scenario="paper_convex", max_cycles=2)
+    env = transport_v1.env(scenario="paper_convex", max_cycles=2)
     env.reset(seed=0)
     for _ in range(6):
         env.step(GOOD[env.agent_selection])
@@ -249,7 +249,7 @@ EXTREMES = {
 @pytest.mark.parametrize("case", sorted(EXTREMES))
 def test_scenarios_at_the_ends_of_the_ranges_stay_finite(case, mode):
     # Robots pushing into the object at full command for 5 s: every value stays finite.
-    env = transport_v0.parallel_env(scenario={**PUSHED, **EXTREMES[case]}, action_mode=mode)
+    env = transport_v1.parallel_env(scenario={**PUSHED, **EXTREMES[case]}, action_mode=mode)
     env.reset(seed=0)
     for _ in range(50):
         obs, rewards, *_ = env.step({a: np.array([1.0, 0.3]) for a in env.agents})

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from envs import transport_v0
+from envs import transport_v1
 from envs.transport.env import REWARD_INFO_KEYS, RewardWeights
 from envs.transport.params import RobotParams
 from envs.transport.snapshot import Snapshot
@@ -23,7 +23,7 @@ def test_progress_term_is_weight_times_distance_decrease():
     sc = open_scenario(object={"vertices": [[3.0, 4.8], [3.6, 4.8], [3.6, 5.4], [3.0, 5.4]], "mass": 1.0},
                        robots=[[4.2, 5.1, math.pi], [1.0, 2.5, 0.0], [1.0, 1.0, 0.0]], goal=[1.5, 5.1])
     weights = RewardWeights(progress=7.0, effort=0.0)
-    env = transport_v0.parallel_env(scenario=sc, action_mode="velocity", reward=weights)
+    env = transport_v1.parallel_env(scenario=sc, action_mode="velocity", reward=weights)
     env.reset(seed=0)
     push = dict(ZERO, robot_0=np.array([1.0, 0.0]))
     total_progress = 0.0
@@ -47,7 +47,7 @@ def test_success_terminates_with_bonus():
     # 0.1 m: robot_0 pushes the object 5 cm left (a goal within tolerance at the start is an
     # invalid scenario, so success needs a push).
     robots = [[5.6, 5.1, math.pi], [1.0, 2.5, 0.0], [1.0, 4.0, 0.0]]
-    env = transport_v0.parallel_env(scenario=open_scenario(goal=[4.95, 5.1], goal_tolerance=0.1, robots=robots),
+    env = transport_v1.parallel_env(scenario=open_scenario(goal=[4.95, 5.1], goal_tolerance=0.1, robots=robots),
                                     action_mode="velocity")
     env.reset(seed=0)
     push = dict(ZERO, robot_0=np.array([1.0, 0.0]))
@@ -66,7 +66,7 @@ def test_success_terminates_with_bonus():
 def test_contact_and_effort_penalties():
     # Robot 0 faces the left wall 0.3 m away and drives into it.
     weights = RewardWeights(contact=0.25, effort=0.02)
-    env = transport_v0.parallel_env(scenario=open_scenario(robots=[[0.3, 1.0, math.pi], [1.0, 2.5, 0.0], [1.0, 4.0, 0.0]]),
+    env = transport_v1.parallel_env(scenario=open_scenario(robots=[[0.3, 1.0, math.pi], [1.0, 2.5, 0.0], [1.0, 4.0, 0.0]]),
                                     action_mode="velocity", reward=weights)
     env.reset(seed=0)
     action = dict(ZERO, robot_0=np.array([1.0, 0.0]))
@@ -89,7 +89,7 @@ def test_reward_weights_validated():
 
 
 def test_snapshot_is_read_only_world_state():
-    env = transport_v0.parallel_env(scenario="paper_concave", action_mode="velocity")
+    env = transport_v1.parallel_env(scenario="paper_concave", action_mode="velocity")
     env.reset(seed=0)
     for _ in range(20):
         env.step({a: np.array([1.0, 0.3]) for a in env.agents})
@@ -115,7 +115,7 @@ def test_snapshot_is_read_only_world_state():
 
 def test_infos_are_flat_numbers_with_the_same_keys_at_reset_and_step():
     # Array-based wrappers (TorchRL's PettingZooWrapper) stack every info entry: no dicts or strings.
-    env = transport_v0.parallel_env(scenario="paper_concave", action_mode="velocity")
+    env = transport_v1.parallel_env(scenario="paper_concave", action_mode="velocity")
     _, reset_infos = env.reset(seed=0)
     expected = {"is_success", "collisions", "contacts", *REWARD_INFO_KEYS}
     assert REWARD_INFO_KEYS == ("reward_progress", "reward_success", "reward_contact", "reward_effort", "reward_total")

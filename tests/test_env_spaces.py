@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from envs import transport_v0
+from envs import transport_v1
 from tests.conftest import ACTION_MODES, open_scenario
 
 
@@ -24,7 +24,7 @@ def check_inside(env, obs):
 @pytest.mark.parametrize("mode", ACTION_MODES)
 @pytest.mark.parametrize("scenario", ["paper_convex", "paper_concave", "random"])
 def test_observations_inside_space_for_1000_random_steps(scenario, mode):
-    env = transport_v0.parallel_env(scenario=scenario, action_mode=mode, max_cycles=250)
+    env = transport_v1.parallel_env(scenario=scenario, action_mode=mode, max_cycles=250)
     obs, _ = env.reset(seed=4)
     check_inside(env, obs)
     for a in env.possible_agents:
@@ -43,7 +43,7 @@ def test_observations_inside_space_for_1000_random_steps(scenario, mode):
 
 
 def test_layout_fields_mean_what_they_say():
-    env = transport_v0.parallel_env(scenario=open_scenario(
+    env = transport_v1.parallel_env(scenario=open_scenario(
         robots=[[1.0, 1.0, math.pi / 2], [3.0, 1.0, 0.0], [1.0, 4.0, 0.0]], goal=[3.0, 5.0]))
     obs, _ = env.reset(seed=0)
     L = env.observation_layout
@@ -67,7 +67,7 @@ def test_layout_fields_mean_what_they_say():
 
 
 def test_ranges_see_obstacles():
-    env = transport_v0.parallel_env(scenario=open_scenario(
+    env = transport_v1.parallel_env(scenario=open_scenario(
         robots=[[1.0, 1.0, 0.0], [3.0, 1.0, 0.0], [1.0, 4.0, 0.0]],
         obstacles=[{"center": [1.8, 1.0], "radius": 0.2}, {"vertices": [[0.9, 4.5], [1.1, 4.5], [1.1, 4.7], [0.9, 4.7]]}]))
     obs, _ = env.reset(seed=0)
@@ -79,7 +79,7 @@ def test_ranges_see_obstacles():
 
 
 def test_unknown_field_name_is_a_clear_error():
-    env = transport_v0.parallel_env()
+    env = transport_v1.parallel_env()
     with pytest.raises(KeyError, match="unknown observation field 'speed'"):
         env.observation_layout["speed"]
     assert "| 0-1 | own_velocity |" in env.observation_layout.table()

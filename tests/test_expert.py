@@ -10,7 +10,7 @@ import pytest
 
 from controllers.expert import ExpertParams, ExpertPolicy
 from controllers.planning.strategy import StrategyParams
-from envs import transport_v0
+from envs import transport_v1
 from envs.transport.params import PAPER_ROBOT, RobotParams
 
 FAST_ROBOT = RobotParams(v_max=2 * PAPER_ROBOT.v_max, omega_max=2 * PAPER_ROBOT.omega_max)
@@ -18,7 +18,7 @@ FAST_ROBOT = RobotParams(v_max=2 * PAPER_ROBOT.v_max, omega_max=2 * PAPER_ROBOT.
 
 
 def run_expert(scenario: str, mode: str, seed: int = 0, env=None, robot: RobotParams = PAPER_ROBOT):
-    env = env or transport_v0.parallel_env(scenario=scenario, action_mode=mode, robot=robot)
+    env = env or transport_v1.parallel_env(scenario=scenario, action_mode=mode, robot=robot)
     env.reset(seed=seed)
     policy = ExpertPolicy(env)
     info = {}
@@ -95,8 +95,8 @@ class SnapshotOnly:
 
 
 def test_expert_reads_nothing_but_the_snapshot():
-    env = transport_v0.parallel_env(scenario="paper_concave", action_mode="torque")
-    twin = transport_v0.parallel_env(scenario="paper_concave", action_mode="torque")
+    env = transport_v1.parallel_env(scenario="paper_concave", action_mode="torque")
+    twin = transport_v1.parallel_env(scenario="paper_concave", action_mode="torque")
     for e in (env, twin):
         e.reset(seed=0)
     fenced, plain = ExpertPolicy(SnapshotOnly(env)), ExpertPolicy(twin)
@@ -115,7 +115,7 @@ def test_expert_imports_no_simulator():
 
 
 def test_predict_has_sb3_shape_and_resets_on_episode_start():
-    env = transport_v0.parallel_env(scenario="paper_convex", action_mode="velocity")
+    env = transport_v1.parallel_env(scenario="paper_convex", action_mode="velocity")
     obs, _ = env.reset(seed=0)
     policy = ExpertPolicy(env)
     batch = np.stack([obs[a] for a in env.possible_agents])
@@ -146,7 +146,7 @@ def test_expert_params_are_validated():
 def test_expert_replans_when_the_object_is_shoved_off_its_reference():
     # Mid-transport, the object is knocked 0.3 m sideways (a disturbance no plan foresaw): the
     # expert notices the drift, plans again from where things are, and still succeeds.
-    env = transport_v0.parallel_env(scenario="paper_concave", action_mode="velocity")
+    env = transport_v1.parallel_env(scenario="paper_concave", action_mode="velocity")
     env.reset(seed=0)
     policy = ExpertPolicy(env)
     shoved = False

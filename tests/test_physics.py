@@ -10,7 +10,7 @@ import pytest
 from shapely.geometry import Polygon
 from shapely.ops import unary_union
 
-from envs import transport_v0
+from envs import transport_v1
 from envs.transport.params import GRAVITY, PAPER_ROBOT
 from envs.transport.scenario import load_scenario
 from envs.transport.decomposition import convex_pieces
@@ -193,7 +193,7 @@ def test_concave_decomposition_preserves_area_and_centroid(name):
 
 
 def test_concave_object_body_matches_polygon():
-    env = transport_v0.parallel_env(scenario="paper_concave")
+    env = transport_v1.parallel_env(scenario="paper_concave")
     env.reset(seed=0)
     world = env.world
     poly = Polygon(env.scenario.object_vertices)
@@ -217,7 +217,7 @@ def test_velocity_servo_reaches_set_point():
 
 
 def test_torque_mode_speed_follows_impulse_of_saturated_action():
-    env = transport_v0.parallel_env(scenario=open_scenario(), action_mode="torque")
+    env = transport_v1.parallel_env(scenario=open_scenario(), action_mode="torque")
     env.reset(seed=0)
     # Out-of-range finite actions are clipped to [-1, 1] -> tau_max.
     env.step({"robot_0": np.array([5.0, 5.0]), "robot_1": np.zeros(2), "robot_2": np.zeros(2)})

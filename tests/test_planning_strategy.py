@@ -12,12 +12,12 @@ import pytest
 
 from controllers.planning import ApproachPlan, Formation, TransportReference, ranked_formations
 from controllers.planning.strategy import Plan, PlanningError, StrategyParams, formation_cost, formation_key, make_plan
-from envs import transport_v0
+from envs import transport_v1
 from envs.transport.params import PAPER_ROBOT, RobotParams
 
 
 def snapshot(scenario: str, robot: RobotParams = PAPER_ROBOT):
-    env = transport_v0.parallel_env(scenario=scenario, action_mode="velocity", robot=robot)
+    env = transport_v1.parallel_env(scenario=scenario, action_mode="velocity", robot=robot)
     env.reset(seed=0)
     return env.snapshot()
 

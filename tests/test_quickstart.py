@@ -30,7 +30,7 @@ def test_the_quickstart_has_its_five_sections_as_python_blocks():
     # 1 has one block, 2 has two (gymnasium.make, SubprocVecEnv), 3, 4 and 5 one each.
     assert len(BLOCKS) == 6
     text = "\n".join(BLOCKS)
-    for needle in ("transport_v0.parallel_env", "transport_v0.env", 'gymnasium.make("transport/CentralTransport-v0"',
+    for needle in ("transport_v1.parallel_env", "transport_v1.env", 'gymnasium.make("transport/CentralTransport-v0"',
                    '"baselines:transport/CentralTransport-v0"', "vec_env_cls=SubprocVecEnv", "SharedVecEnv",
                    "PettingZooWrapper", "check_env_specs", "concat_vec_envs_v1"):
         assert needle in text, needle

@@ -13,7 +13,7 @@ import pickle
 import numpy as np
 import pytest
 
-from envs import transport_v0
+from envs import transport_v1
 from envs.transport.generator import random_scenario
 from envs.transport.params import GRAVITY, PAPER_ROBOT
 from envs.transport.randomization import (
@@ -55,7 +55,7 @@ def test_default_preset_spans_the_documented_ranges():
     for name in FIELDS:
         low, high = getattr(d, name)
         assert isinstance(low, float) and isinstance(high, float) and low < high
-    assert transport_v0.parallel_env(randomization="default").randomization is DEFAULT_RANDOMIZATION
+    assert transport_v1.parallel_env(randomization="default").randomization is DEFAULT_RANDOMIZATION
 
 
 @pytest.mark.parametrize("field", FIELDS)
@@ -118,14 +118,14 @@ def test_draw_is_eight_uniforms_in_field_order():
 # ---------------------------------------------------------------- seeding
 @pytest.mark.parametrize("mode", ACTION_MODES)
 def test_same_seed_gives_bitwise_identical_draws_and_trajectories(mode):
-    a = transport_v0.parallel_env(scenario="random", action_mode=mode, randomization="default")
-    b = transport_v0.parallel_env(scenario="random", action_mode=mode, randomization="default")
+    a = transport_v1.parallel_env(scenario="random", action_mode=mode, randomization="default")
+    b = transport_v1.parallel_env(scenario="random", action_mode=mode, randomization="default")
     obs_a, rew_a = rollout(a, seed=5, steps=150)
     obs_b, rew_b = rollout(b, seed=5, steps=150)
     assert drawn(a) == drawn(b)
     assert np.array_equal(obs_a, obs_b) and np.array_equal(rew_a, rew_b)
     # It is not the nominal episode: the same seed without randomization differs.
-    obs_n, _ = rollout(transport_v0.parallel_env(scenario="random", action_mode=mode), seed=5, steps=150)
+    obs_n, _ = rollout(transport_v1.parallel_env(scenario="random", action_mode=mode), seed=5, steps=150)
     assert not np.array_equal(obs_a, obs_n)
     # Unseeded resets continue the stream identically in both envs, and draw new values.
     first = drawn(a)
@@ -137,7 +137,7 @@ def test_same_seed_gives_bitwise_identical_draws_and_trajectories(mode):
 
 
 def test_different_seeds_give_different_draws():
-    env = transport_v0.parallel_env(scenario="paper_convex", randomization="default")
+    env = transport_v1.parallel_env(scenario="paper_convex", randomization="default")
     seen = []
     for seed in range(20):
         env.reset(seed=seed)
@@ -148,8 +148,8 @@ def test_different_seeds_give_different_draws():
 
 
 def test_unseeded_episodes_do_not_depend_on_earlier_episode_lengths():
-    short = transport_v0.parallel_env(scenario="paper_convex", randomization="default")
-    long = transport_v0.parallel_env(scenario="paper_convex", randomization="default")
+    short = transport_v1.parallel_env(scenario="paper_convex", randomization="default")
+    long = transport_v1.parallel_env(scenario="paper_convex", randomization="default")
     short.reset(seed=2)
     rollout(long, seed=2, steps=40)  # 40 steps of per-step noise drawn
     short.reset()
@@ -159,8 +159,8 @@ def test_unseeded_episodes_do_not_depend_on_earlier_episode_lengths():
 
 
 def test_scenario_stream_is_unchanged_by_randomization():
-    on = transport_v0.parallel_env(scenario="random", randomization="default")
-    off = transport_v0.parallel_env(scenario="random")
+    on = transport_v1.parallel_env(scenario="random", randomization="default")
+    off = transport_v1.parallel_env(scenario="random")
     for seed in (0, 1, 17):
         on.reset(seed=seed)
         off.reset(seed=seed)
@@ -171,7 +171,7 @@ def test_scenario_stream_is_unchanged_by_randomization():
             assert on.scenario == off.scenario
     # An env never seeded derives its randomization stream from a copy of np_random: the
     # scenarios are what np_random gives without randomization.
-    fresh = transport_v0.parallel_env(scenario="random", randomization="default")
+    fresh = transport_v1.parallel_env(scenario="random", randomization="default")
     parent = copy.deepcopy(fresh.np_random)
     fresh.reset()
     assert fresh.scenario == random_scenario(parent, robot_radius=fresh.robot.radius)
@@ -181,15 +181,15 @@ def test_scenario_stream_is_unchanged_by_randomization():
 # ---------------------------------------------------------------- off = nominal
 @pytest.mark.parametrize("mode", ACTION_MODES)
 def test_nominal_ranges_give_bitwise_the_unrandomized_env(mode):
-    off = transport_v0.parallel_env(scenario="random", action_mode=mode)
-    nominal = transport_v0.parallel_env(scenario="random", action_mode=mode, randomization=only())
+    off = transport_v1.parallel_env(scenario="random", action_mode=mode)
+    nominal = transport_v1.parallel_env(scenario="random", action_mode=mode, randomization=only())
     a, b = rollout(off, seed=9, steps=300), rollout(nominal, seed=9, steps=300)
     assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
     assert drawn(off) == drawn(nominal)
 
 
 def test_off_reports_the_nominal_values_and_snapshot_keeps_nominal_fields():
-    env = transport_v0.parallel_env(scenario="paper_concave")
+    env = transport_v1.parallel_env(scenario="paper_concave")
     assert env.randomization is None
     env.reset(seed=0)
     snap = env.unwrapped.snapshot()
@@ -197,7 +197,7 @@ def test_off_reports_the_nominal_values_and_snapshot_keeps_nominal_fields():
                                   "contact_friction": 0.5, "robot_mass": 7.52, "robot_inertia": 2.325,
                                   "motor_scale": 1.0, "actuation_noise_std": 0.0, "observation_noise_std": 0.0}
     # With randomization the snapshot's own fields stay the nominal ones.
-    dr = transport_v0.parallel_env(scenario="paper_concave", randomization="default")
+    dr = transport_v1.parallel_env(scenario="paper_concave", randomization="default")
     dr.reset(seed=0)
     s = dr.unwrapped.snapshot()
     assert (s.object_mass, s.object_friction, s.robot_params) == (snap.object_mass, snap.object_friction, PAPER_ROBOT)
@@ -206,7 +206,7 @@ def test_off_reports_the_nominal_values_and_snapshot_keeps_nominal_fields():
 
 
 def test_snapshot_randomization_is_a_fresh_dict_of_floats_and_never_in_infos():
-    env = transport_v0.parallel_env(scenario="random", randomization="default")
+    env = transport_v1.parallel_env(scenario="random", randomization="default")
     _, infos = env.reset(seed=4)
     d = drawn(env)
     assert type(d) is dict and tuple(d) == KEYS and all(type(v) is float for v in d.values())
@@ -221,7 +221,7 @@ def test_snapshot_randomization_is_a_fresh_dict_of_floats_and_never_in_infos():
 
 # ---------------------------------------------------------------- the physics uses the draws
 def test_world_is_built_from_the_drawn_values():
-    env = transport_v0.parallel_env(scenario="paper_concave", randomization="default")
+    env = transport_v1.parallel_env(scenario="paper_concave", randomization="default")
     env.reset(seed=1)
     d, world = drawn(env), env.world
     assert world.object_body.mass == d["object_mass"]
@@ -245,7 +245,7 @@ def push_scenario() -> dict:
 
 
 def pushed_distance(randomization, steps: int = 15) -> float:
-    env = transport_v0.parallel_env(scenario=push_scenario(), randomization=randomization)
+    env = transport_v1.parallel_env(scenario=push_scenario(), randomization=randomization)
     env.reset(seed=0)
     push = {"robot_0": np.ones(2), "robot_1": np.zeros(2), "robot_2": np.zeros(2)}
     for _ in range(steps):
@@ -269,7 +269,7 @@ def test_a_heavier_drawn_object_moves_less_under_the_same_push():
 @pytest.mark.parametrize("scale", [0.5, 1.3])
 def test_motor_scale_scales_the_torque_mode_acceleration_from_rest(scale):
     def forward_speed(randomization) -> float:
-        env = transport_v0.parallel_env(scenario=open_scenario(), randomization=randomization)
+        env = transport_v1.parallel_env(scenario=open_scenario(), randomization=randomization)
         env.reset(seed=0)
         env.step({"robot_0": np.ones(2), "robot_1": np.zeros(2), "robot_2": np.zeros(2)})
         snap = env.unwrapped.snapshot()
@@ -295,7 +295,7 @@ def test_motor_scale_limits_the_velocity_servo():
     """Velocity mode: the servo saturates at motor_scale x tau_max, so a weak motor accelerates
     to the set-point more slowly."""
     def speed_after(randomization, steps=1) -> float:
-        env = transport_v0.parallel_env(scenario=open_scenario(), action_mode="velocity", randomization=randomization)
+        env = transport_v1.parallel_env(scenario=open_scenario(), action_mode="velocity", randomization=randomization)
         env.reset(seed=0)
         for _ in range(steps):
             env.step({"robot_0": np.array([1.0, 0.0]), "robot_1": np.zeros(2), "robot_2": np.zeros(2)})
@@ -327,13 +327,13 @@ def test_world_rejects_a_bad_motor_scale():
 # ---------------------------------------------------------------- noise
 def test_actuation_noise_perturbs_the_motion_reproducibly():
     noisy = only(actuation_noise_std=(0.05, 0.05))
-    a = rollout(transport_v0.parallel_env(scenario="paper_convex", randomization=noisy), seed=3, steps=50)
-    b = rollout(transport_v0.parallel_env(scenario="paper_convex", randomization=noisy), seed=3, steps=50)
-    off = rollout(transport_v0.parallel_env(scenario="paper_convex"), seed=3, steps=50)
+    a = rollout(transport_v1.parallel_env(scenario="paper_convex", randomization=noisy), seed=3, steps=50)
+    b = rollout(transport_v1.parallel_env(scenario="paper_convex", randomization=noisy), seed=3, steps=50)
+    off = rollout(transport_v1.parallel_env(scenario="paper_convex"), seed=3, steps=50)
     assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
     assert not np.array_equal(a[0], off[0])
     # The effort reward counts the policy's action, not the noisy one: the same in both.
-    env = transport_v0.parallel_env(scenario="paper_convex", randomization=noisy)
+    env = transport_v1.parallel_env(scenario="paper_convex", randomization=noisy)
     env.reset(seed=3)
     _, _, _, _, infos = env.step({a: np.full(2, 0.5) for a in env.agents})
     assert infos["robot_0"]["reward_effort"] == pytest.approx(-0.01 * 3 * 0.5 / 3.0)
@@ -341,8 +341,8 @@ def test_actuation_noise_perturbs_the_motion_reproducibly():
 
 def test_observation_noise_spares_the_role_and_time_and_stays_in_the_box():
     std = 0.01
-    env = transport_v0.parallel_env(scenario="paper_convex", randomization=only(observation_noise_std=(std, std)))
-    clean = transport_v0.parallel_env(scenario="paper_convex")
+    env = transport_v1.parallel_env(scenario="paper_convex", randomization=only(observation_noise_std=(std, std)))
+    clean = transport_v1.parallel_env(scenario="paper_convex")
     obs, _ = env.reset(seed=0)
     ref, _ = clean.reset(seed=0)
     L = env.observation_layout
@@ -366,22 +366,22 @@ def test_observation_noise_spares_the_role_and_time_and_stays_in_the_box():
 # ---------------------------------------------------------------- arguments and pickling
 def test_bad_randomization_arguments():
     with pytest.raises(ValueError, match=r"one of \('default',\), got 'strong'"):
-        transport_v0.parallel_env(randomization="strong")
+        transport_v1.parallel_env(randomization="strong")
     for bad in (1.0, {"object_mass_scale": (1, 2)}, True):
         with pytest.raises(TypeError, match="randomization must be None, a Randomization"):
-            transport_v0.parallel_env(randomization=bad)
+            transport_v1.parallel_env(randomization=bad)
 
 
 @pytest.mark.parametrize("randomization", ["default", only(motor_scale=(0.6, 0.9), observation_noise_std=(0.0, 0.02))])
 def test_pickling_keeps_the_randomization(randomization):
-    env = transport_v0.parallel_env(scenario="random", randomization=randomization)
+    env = transport_v1.parallel_env(scenario="random", randomization=randomization)
     rollout(env, seed=1, steps=5)
     clone = pickle.loads(pickle.dumps(env))
     assert clone.randomization == env.randomization is not None
     a, b = rollout(env, seed=8, steps=60), rollout(clone, seed=8, steps=60)
     assert drawn(env) == drawn(clone)
     assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
-    aec = pickle.loads(pickle.dumps(transport_v0.env(scenario="paper_convex", randomization=randomization)))
+    aec = pickle.loads(pickle.dumps(transport_v1.env(scenario="paper_convex", randomization=randomization)))
     assert aec.unwrapped.randomization == env.randomization
 
 
@@ -394,7 +394,7 @@ def test_evaluate_accepts_a_randomization_preset(tmp_path):
     assert res["randomization"] == "default"
     per = [e["randomization"] for e in res["per_episode"]]
     assert [tuple(p) for p in per] == [KEYS, KEYS] and per[0] != per[1]
-    env = transport_v0.parallel_env(scenario="paper_convex", randomization="default")
+    env = transport_v1.parallel_env(scenario="paper_convex", randomization="default")
     env.reset(seed=1)
     assert per[1] == drawn(env)  # episode i is reset with seed + i
     plain = evaluate.evaluate("random", "paper_convex", 1, 0, progress=False, max_steps=3)

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from envs import transport_v0
+from envs import transport_v1
 from envs.transport import palette
 
 
@@ -20,7 +20,7 @@ def frame_of(env, **text):
 
 @pytest.fixture
 def env():
-    env = transport_v0.parallel_env(scenario="paper_convex", render_mode="rgb_array")
+    env = transport_v1.parallel_env(scenario="paper_convex", render_mode="rgb_array")
     env.reset(seed=0)
     yield env
     env.close()

@@ -16,8 +16,9 @@ def test_random_steps_stay_finite_shallow_and_inside(action_mode):
     result = soak(action_mode, steps=6000, seed=7, max_cycles=300)
     assert result["episodes"] == 20  # 20 random scenarios
     assert result["non_finite_steps"] == 0 and result["exit_steps"] == 0
-    assert 0.0 < result["max_penetration_m"] < 0.02
+    assert result["max_penetration_m"] < 0.02
     if action_mode == "velocity":
         assert result["max_speed_over_v_max"] <= 1.02 and result["max_yaw_rate_over_omega_max"] <= 1.02
-    else:
+    else:  # fast robots hit things here (velocity mode's rarely touch anything in 6000 steps)
+        assert result["max_penetration_m"] > 0.0
         assert result["max_speed_m_s"] <= PAPER_ROBOT.top_speed * 1.001

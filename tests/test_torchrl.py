@@ -1,4 +1,4 @@
-"""TorchRL's PettingZooWrapper over transport_v0: spec check, rollouts, batched serial envs.
+"""TorchRL's PettingZooWrapper over transport_v1: spec check, rollouts, batched serial envs.
 
 TorchRL stacks every info entry into a tensor, so these tests fail if an info value is a dict or
 a string (``RuntimeError: Could not infer dtype of dict``, issue 16).
@@ -12,7 +12,7 @@ import torch
 from torchrl.envs import PettingZooWrapper, SerialEnv
 from torchrl.envs.utils import check_env_specs
 
-from envs import transport_v0
+from envs import transport_v1
 from envs.transport.env import REWARD_INFO_KEYS
 
 # TorchRL warns that it was tested with another PettingZoo version (1.24.3); ours is newer.
@@ -24,7 +24,7 @@ GROUP = "robot"  # TorchRL groups agents by the name before the last underscore
 
 def wrapped(**kwargs) -> PettingZooWrapper:
     kwargs.setdefault("scenario", "paper_concave")
-    return PettingZooWrapper(transport_v0.parallel_env(**kwargs), use_mask=False, categorical_actions=False)
+    return PettingZooWrapper(transport_v1.parallel_env(**kwargs), use_mask=False, categorical_actions=False)
 
 
 def test_spec_check_and_rollout_match_the_raw_env():
@@ -42,7 +42,7 @@ def test_spec_check_and_rollout_match_the_raw_env():
     actions = td[GROUP, "action"].numpy()
 
     # The same actions in the raw env give the same observations, rewards and reward terms.
-    raw = transport_v0.parallel_env(scenario="paper_concave", action_mode="velocity", max_cycles=30)
+    raw = transport_v1.parallel_env(scenario="paper_concave", action_mode="velocity", max_cycles=30)
     obs, _ = raw.reset(seed=0)
     np.testing.assert_array_equal(td[GROUP, "observation"][0].numpy(), np.stack([obs[a] for a in AGENTS]))
     for t in range(30):

@@ -1,4 +1,4 @@
-"""The AEC form's turn-by-turn action check (``envs.transport_v0.env``).
+"""The AEC form's turn-by-turn action check (``envs.transport_v1.env``).
 
 PettingZoo's ``parallel_to_aec`` stores each agent's action and hands the joint action to the
 parallel env on the last agent's turn, so a bad action (NaN, a string, a wrong shape) was

@@ -165,8 +165,8 @@ class TransportEnv(ParallelEnv, EzPickle):
 
     ## Arguments
     ```python
-    from envs import transport_v0
-    env = transport_v0.parallel_env(scenario="paper_concave", action_mode="torque", render_mode=None)
+    from envs import transport_v1
+    env = transport_v1.parallel_env(scenario="paper_concave", action_mode="torque", render_mode=None)
     obs, infos = env.reset(seed=0)
     obs, rewards, terminations, truncations, infos = env.step(
         {a: env.action_space(a).sample() for a in env.agents})
@@ -180,7 +180,7 @@ class TransportEnv(ParallelEnv, EzPickle):
       (default) means ``DEFAULT_RANDOM_PARAMS``; the env keeps it as ``generator_params``.
       Given with any other scenario it raises ``ValueError`` (a fixed scenario draws nothing).
       Example:
-      ``transport_v0.parallel_env(scenario="random", generator=RandomScenarioParams(max_obstacles=0))``.
+      ``transport_v1.parallel_env(scenario="random", generator=RandomScenarioParams(max_obstacles=0))``.
     * ``action_mode``: ``"torque"`` (default) or ``"velocity"``.
     * ``render_mode``: ``None``, ``"human"`` or ``"rgb_array"`` (pygame-ce, imported lazily;
       frames 722 px on the arena's longer side, in ``envs.transport.palette``'s colours, with

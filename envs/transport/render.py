@@ -50,7 +50,7 @@ class Renderer:
         self.surface = pygame.Surface(self.size)
         if self.mode == "human" and (self.window is None or self.window.get_size() != self.size):
             self.window = pygame.display.set_mode(self.size)
-            pygame.display.set_caption("transport_v0")
+            pygame.display.set_caption("transport_v1")
             self.clock = pygame.time.Clock()
 
     def to_px(self, xy) -> tuple[int, int]:
