@@ -425,7 +425,8 @@ class TransportEnv(ParallelEnv, EzPickle):
                 command = None
             if (command is not None and command.dtype.kind in REAL_ACTION_KINDS
                     and command.shape == (3, 2) and np.isfinite(command).all()):
-                return np.clip(np.asarray(command, dtype=float), -1.0, 1.0)
+                command = np.asarray(command, dtype=float)  # clipped to [-1, 1] (two ufuncs: cheaper than np.clip)
+                return np.minimum(np.maximum(command, -1.0, out=command), 1.0, out=command)
         for agent in actions:
             if agent not in self.possible_agents:
                 raise KeyError(f"unknown agent {agent!r}; agents are {self.agents}")
@@ -528,7 +529,7 @@ class TransportEnv(ParallelEnv, EzPickle):
         if self._truth.observation_noise_std > 0.0:
             noisy = self._noisy_entries
             obs[:, noisy] += self._truth.observation_noise_std * self._noise_rng.standard_normal((3, noisy.size))
-        np.clip(obs, self._obs_space.low, self._obs_space.high, out=obs)
+        np.minimum(np.maximum(obs, self._obs_space.low, out=obs), self._obs_space.high, out=obs)  # = np.clip
         return {"robot_0": obs[0], "robot_1": obs[1], "robot_2": obs[2]}
 
     def _init_observation_buffers(self) -> None:

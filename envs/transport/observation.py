@@ -201,4 +201,5 @@ class RangeSensor:
                 us = (ax * ddy - ay * ddx) / den
                 ts = np.where((ts >= 0) & (us >= 0) & (us <= 1), ts, np.inf)
                 t = np.fmin(t, ts.min(axis=-1))
-        return np.clip(t - self.radius, 0.0, self.range)
+        t -= self.radius
+        return np.minimum(np.maximum(t, 0.0, out=t), self.range, out=t)  # = np.clip

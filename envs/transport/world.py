@@ -121,15 +121,16 @@ def support_radius(vertices: np.ndarray, samples_per_axis: int = 200) -> float:
 def _substeps(space, handles, accessors, items, servo, motor, friction, substeps: int, dt: float) -> None:
     """The substep loop, ``substeps`` times: for each robot the wheel torques (the command in
     torque mode, the firmware servo in velocity mode) pass through the DC-motor curve and are
-    applied as the body force and torque of Eq. 3; the traction groove's anchor follows the
-    robot; the object's ground-friction limits are set on the limit surface (``friction``);
-    then one Chipmunk step solves contacts, traction and friction together.
+    applied as the body force and torque of Eq. 3; the traction groove turns to the heading the
+    robot will have after Chipmunk's position update; the object's ground-friction limits are set
+    on the limit surface (``friction``); then one Chipmunk step solves contacts, traction and
+    friction together.
 
-    ``accessors`` are (get_position, get_angle, get_velocity, get_angular_velocity, set_force,
-    set_torque, set_groove_anchor, get_impulse, set_max_force, step): Chipmunk's cffi functions
-    on raw pointers (the fast path) or pymunk's public API on Body/Constraint/Space objects (the
-    reference path); the arithmetic is the same, so both give bitwise-identical results
-    (tested). ``handles`` is (robots, grooves, (object, pivot, gear)) in that path's form.
+    ``accessors`` are (get_angle, get_velocity, get_angular_velocity, set_force, set_torque,
+    set_angle, get_impulse, set_max_force, step): Chipmunk's cffi functions on raw pointers (the
+    fast path) or pymunk's public API on Body/Constraint/Space objects (the reference path); the
+    arithmetic is the same, so both give bitwise-identical results (tested). ``handles`` is
+    (robots, groove bodies, (object, pivot, gear)) in that path's form.
 
     Torque mode (``servo`` None): ``items`` rows are (robot, tau_1, tau_2), the commanded wheel
     torques [N m]. Velocity mode: rows are (robot, v_d, w_d) and ``servo`` is
@@ -149,7 +150,7 @@ def _substeps(space, handles, accessors, items, servo, motor, friction, substeps
     ellipse's normal at Lambda (maximum dissipation), found by Newton's method on the one
     multiplier (monotone from below, a few iterations).
     """
-    get_pos, get_angle, get_vel, get_w, set_force, set_torque, set_anchor, get_impulse, set_max_force, step = accessors
+    get_angle, get_vel, get_w, set_force, set_torque, set_angle, get_impulse, set_max_force, step = accessors
     robots, grooves, (obj, pivot, gear) = handles
     cos, sin, sqrt = math.cos, math.sin, math.sqrt
     if friction is not None:
@@ -160,7 +161,9 @@ def _substeps(space, handles, accessors, items, servo, motor, friction, substeps
         inv_a2, inv_b2 = 1.0 / (alpha * alpha), 1.0 / (beta * beta)
     rows = [(robots[i], grooves[i], i, a0, a1) for i, a0, a1 in items]
     inv_r, b_r, tau_max, inv_w0, viscous, scale = motor
-    k_emf = tau_max * inv_w0
+    # Wheel speeds s = (v +- b omega) / r (Eq. 2) enter only as x = s tau_max / s0, the torque
+    # the motor's back-EMF takes off the envelope, and the viscous loss c s = x kv.
+    ka, kb, kv = inv_r * tau_max * inv_w0, b_r * tau_max * inv_w0, viscous / (tau_max * inv_w0)
     if servo is not None:
         kpv, kpw, kiv, kiw, weight, integrals = servo
     for n in range(substeps):
@@ -171,73 +174,83 @@ def _substeps(space, handles, accessors, items, servo, motor, friction, substeps
             c = cos(th)
             s = sin(th)
             v = vel.x * c + vel.y * s
-            # Wheel speeds [rad/s] (Eq. 2): right (v + b w) / r, left (v - b w) / r.
-            s1 = v * inv_r + w * b_r
-            s2 = v * inv_r - w * b_r
-            # DC-motor envelope: the available torque falls linearly to zero at the no-load speed.
-            # tau in [-tau_max min(1, 1 + s / s0), tau_max min(1, 1 - s / s0)]
-            x1 = s1 * k_emf
-            x2 = s2 * k_emf
-            if x1 > 0.0:
-                hi1 = tau_max - x1
-                lo1 = -tau_max
-            else:
-                hi1 = tau_max
-                lo1 = -tau_max - x1
-            if x2 > 0.0:
-                hi2 = tau_max - x2
-                lo2 = -tau_max
-            else:
-                hi2 = tau_max
-                lo2 = -tau_max - x2
+            x1 = v * ka + w * kb
+            x2 = v * ka - w * kb
+            # DC-motor envelope: tau in [-tau_max min(1, 1 + s / s0), tau_max min(1, 1 - s / s0)].
             if servo is None:
+                # |command| <= tau_max, so only the bound on the side the wheel turns can bind.
                 t1 = a0
                 t2 = a1
-                t1 = hi1 if t1 > hi1 else lo1 if t1 < lo1 else t1
-                t2 = hi2 if t2 > hi2 else lo2 if t2 < lo2 else t2
+                if x1 > 0.0:
+                    if t1 > tau_max - x1:
+                        t1 = tau_max - x1
+                elif t1 < -tau_max - x1:
+                    t1 = -tau_max - x1
+                if x2 > 0.0:
+                    if t2 > tau_max - x2:
+                        t2 = tau_max - x2
+                elif t2 < -tau_max - x2:
+                    t2 = -tau_max - x2
             else:
                 # PI servo on (v, omega) with set-point weighting (docs/method.md#velocity-servo):
                 # u = kp (weight r - y) + ki int (r - y), tau = A^-1 u, both wheels scaled together
                 # into the motor envelope; no integration while saturated (anti-windup).
-                ev = a0 - v
-                ew = a1 - w
                 acc = integrals[i]
                 t1v = kpv * (weight * a0 - v) + kiv * acc[0]
                 t1w = kpw * (weight * a1 - w) + kiw * acc[1]
                 t1 = t1v + t1w
                 t2 = t1v - t1w
+                # The largest k <= 1 that puts k t1 and k t2 inside their envelopes.
                 k = 1.0
-                if t1 > hi1:
-                    k = hi1 / t1
-                elif t1 < lo1:
-                    k = lo1 / t1
-                if t2 > hi2:
-                    k = min(k, hi2 / t2)
-                elif t2 < lo2:
-                    k = min(k, lo2 / t2)
+                if x1 > 0.0:
+                    if t1 > tau_max - x1:
+                        k = (tau_max - x1) / t1
+                    elif t1 < -tau_max:
+                        k = -tau_max / t1
+                elif t1 > tau_max:
+                    k = tau_max / t1
+                elif t1 < -tau_max - x1:
+                    k = (-tau_max - x1) / t1
+                if x2 > 0.0:
+                    if t2 > tau_max - x2:
+                        k2 = (tau_max - x2) / t2
+                        if k2 < k:
+                            k = k2
+                    elif t2 < -tau_max:
+                        k2 = -tau_max / t2
+                        if k2 < k:
+                            k = k2
+                elif t2 > tau_max:
+                    k2 = tau_max / t2
+                    if k2 < k:
+                        k = k2
+                elif t2 < -tau_max - x2:
+                    k2 = (-tau_max - x2) / t2
+                    if k2 < k:
+                        k = k2
                 if k < 1.0:
-                    k = max(k, 0.0)
+                    if k < 0.0:  # a wheel driven past its no-load speed: the envelope excludes 0 too
+                        k = 0.0
                     t1 *= k
                     t2 *= k
                 else:
-                    acc[0] += ev * dt
-                    acc[1] += ew * dt
-            t1 = scale * t1 - viscous * s1
-            t2 = scale * t2 - viscous * s2
+                    acc[0] += (a0 - v) * dt
+                    acc[1] += (a1 - w) * dt
+            t1 = scale * t1 - kv * x1
+            t2 = scale * t2 - kv * x2
             force = (t1 + t2) * inv_r
             set_force(h, (force * c, force * s))
             set_torque(h, (t1 - t2) * b_r)
-            # The groove's pin where Chipmunk's position update (first in its step) will put the
-            # axle centre, so the groove constrains the axle centre, not a point behind it.
-            pos = get_pos(h)
-            set_anchor(g, (pos.x + vel.x * dt, pos.y + vel.y * dt))
+            # The groove along the heading Chipmunk's position update (first in its step) will
+            # give the robot, so that it constrains the velocity the solver sees.
+            set_angle(g, th + w * dt)
         # Skipped after the first substep while no robot touches the object and it stuck in the
         # last substep: nothing can push it then (a force set on its body from outside acts in
         # the first substep only, since Chipmunk clears forces after each step), so it sticks
         # again and the limits stay at their maxima.
         if friction is not None and (n == 0 or budget[2] or touches[0] or touches[1] or touches[2]):
-            vel = get_vel(obj)
-            s = sqrt(vel.x * vel.x + vel.y * vel.y) + get_impulse(pivot) * inv_m
+            ov = get_vel(obj)
+            s = sqrt(ov.x * ov.x + ov.y * ov.y) + get_impulse(pivot) * inv_m
             r = abs(get_w(obj)) + get_impulse(gear) * inv_i
             S = s * sf
             R = r * sm
@@ -245,20 +258,20 @@ def _substeps(space, handles, accessors, items, servo, motor, friction, substeps
                 fb = f_max
                 mb = m_max
                 budget[2] = False
-            else:
-                budget[2] = True  # slides: return mapping onto the ellipse, u = S / (alpha + lam), w = R / (beta + lam)
+            else:  # slides: return mapping onto the ellipse, u = S / (alpha + lam), z = R / (beta + lam)
+                budget[2] = True
                 lam = 0.0
                 for _ in range(50):
                     p = 1.0 / (alpha + lam)
                     q = 1.0 / (beta + lam)
                     u = S * p
-                    w = R * q
-                    g = u * u + w * w - 1.0
-                    if g <= 1e-12:
+                    z = R * q
+                    excess = u * u + z * z - 1.0
+                    if excess <= 1e-12:
                         break
-                    lam += 0.5 * g / (u * u * p + w * w * q)
+                    lam += 0.5 * excess / (u * u * p + z * z * q)
                 fb = f_max * u
-                mb = m_max * w
+                mb = m_max * z
             if fb != budget[0]:
                 set_max_force(pivot, fb)
                 budget[0] = fb
@@ -280,10 +293,9 @@ def _private_chipmunk() -> tuple[tuple | None, str | None]:
                               (pymunk.PivotJoint(body, pymunk.Body(body_type=pymunk.Body.STATIC), (0, 0)), "_constraint")):
             if not hasattr(owner, handle):
                 raise AttributeError(f"{type(owner).__name__} has no {handle!r}")
-        accessors = (lib.cpBodyGetPosition, lib.cpBodyGetAngle, lib.cpBodyGetVelocity,
-                     lib.cpBodyGetAngularVelocity, lib.cpBodySetForce, lib.cpBodySetTorque,
-                     lib.cpGrooveJointSetAnchorB, lib.cpConstraintGetImpulse, lib.cpConstraintSetMaxForce,
-                     lib.cpSpaceStep)
+        accessors = (lib.cpBodyGetAngle, lib.cpBodyGetVelocity, lib.cpBodyGetAngularVelocity,
+                     lib.cpBodySetForce, lib.cpBodySetTorque, lib.cpBodySetAngle, lib.cpConstraintGetImpulse,
+                     lib.cpConstraintSetMaxForce, lib.cpSpaceStep)
         readers = (lib.cpBodyGetPosition, lib.cpBodyGetAngle, lib.cpBodyGetVelocity,
                    lib.cpBodyGetAngularVelocity)
     except (ImportError, AttributeError) as error:
@@ -305,16 +317,16 @@ def _set_torque(body, value):
     body.torque = value
 
 
-def _set_anchor(groove, value):
-    groove.anchor_b = value
+def _set_angle(body, value):
+    body.angle = value
 
 
 def _set_max_force(constraint, value):
     constraint.max_force = value
 
 
-_PUBLIC = (lambda body: body.position, lambda body: body.angle, lambda body: body.velocity,
-           lambda body: body.angular_velocity, _set_force, _set_torque, _set_anchor,
+_PUBLIC = (lambda body: body.angle, lambda body: body.velocity, lambda body: body.angular_velocity,
+           _set_force, _set_torque, _set_angle,
            lambda constraint: constraint.impulse, _set_max_force, lambda space, dt: space.step(dt))
 
 
@@ -441,6 +453,9 @@ class World:
         self.robot_bodies = []
         self.robot_shapes = []
         self.traction_grooves = []
+        """The traction constraints (pymunk ``GrooveJoint``), one per robot."""
+        self.traction_rails = []
+        """The kinematic bodies that carry the traction grooves, one per robot."""
         for x, y, theta in self.scenario.robots:
             body = pymunk.Body(rp.mass, rp.inertia)
             body.position = (x, y)
@@ -448,22 +463,30 @@ class World:
             shape = pymunk.Circle(body, rp.radius)
             shape.collision_type = ROBOT
             shape.friction = self._shape_friction
-            # Traction (Eq. 1): a groove along the heading through the axle centre, pinned to the
-            # ground at the robot's position (the pin moves with the robot every substep), so the
-            # solver cancels lateral velocity together with the contacts, up to traction m g.
-            groove = pymunk.GrooveJoint(body, self.space.static_body, (-1.0, 0.0), (1.0, 0.0), (x, y))
+            # Traction (Eq. 1): the axle centre pinned in a groove of a motionless kinematic body
+            # that ``_substeps`` turns to the robot's heading, so the solver cancels the lateral
+            # velocity together with the contacts, up to traction m g. The groove runs through
+            # the arena's centre and is long enough that the pin never reaches its ends; where
+            # the line lies does not matter (max_bias 0: no position correction), only its
+            # direction, and the robot side's lever arm is zero.
+            rail = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+            rail.position = (0.5 * self.scenario.arena[0], 0.5 * self.scenario.arena[1])
+            rail.angle = theta
+            reach = 4.0 * math.hypot(*self.scenario.arena)
+            groove = pymunk.GrooveJoint(rail, body, (-reach, 0.0), (reach, 0.0), (0.0, 0.0))
             groove.max_bias = 0.0
             groove.max_force = rp.traction * rp.mass * GRAVITY
-            self.space.add(body, shape, groove)
+            self.space.add(body, shape, rail, groove)
             self.robot_bodies.append(body)
             self.robot_shapes.append(shape)
             self.traction_grooves.append(groove)
+            self.traction_rails.append(rail)
         pivot, gear = self.object_friction_joints
         if self.fast:
-            self._handles = ([b._body for b in self.robot_bodies], [g._constraint for g in self.traction_grooves],
+            self._handles = ([b._body for b in self.robot_bodies], [b._body for b in self.traction_rails],
                              (self.object_body._body, pivot._constraint, gear._constraint))
         else:
-            self._handles = (self.robot_bodies, self.traction_grooves, (self.object_body, pivot, gear))
+            self._handles = (self.robot_bodies, self.traction_rails, (self.object_body, pivot, gear))
         self._robot_ptrs = self._handles[0] if self.fast else None
         self._servo_integrals = [[0.0, 0.0] for _ in self.robot_bodies]
         self._robot_index = {shape: i for i, shape in enumerate(self.robot_shapes)}
@@ -538,6 +561,9 @@ class World:
         dt = self.physics.substep_dt
         r, b = rp.wheel_radius, rp.half_axle
         cmd = np.asarray(command, dtype=float).tolist()
+        tm = rp.tau_max
+        if not velocity_mode:  # the loop relies on |tau| <= tau_max
+            cmd = [[min(max(a0, -tm), tm), min(max(a1, -tm), tm)] for a0, a1 in cmd]
         items = [(i, a0, a1) for i, (a0, a1) in enumerate(cmd)]
         if velocity_mode:
             # tau = A^-1 u = r [[m/2, I/2b], [m/2, -I/2b]] u.
