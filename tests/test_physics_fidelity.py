@@ -307,3 +307,34 @@ def test_the_servo_is_no_slower_than_the_plain_pi_on_steps_from_rest():
                                  ((RP.v_max, 0.0), (-RP.v_max, 0.0), 1.9), ((0.0, RP.omega_max), (0.0, -RP.omega_max), 1.1)):
         new, old = rise_time(step_response(PhysicsParams(), target, start)), rise_time(step_response(OLD_SERVO, target, start))
         assert new <= bound * old, (target, start, new, old)
+
+
+def test_the_servo_parameters_are_validated():
+    for name, bad in (("velocity_servo_gain", 0.0), ("velocity_servo_gain", 101.0), ("velocity_servo_gain", math.nan),
+                      ("velocity_servo_integral_time", 0.0), ("velocity_servo_integral_time", math.inf),
+                      ("velocity_servo_setpoint_weight", 1.5), ("velocity_servo_setpoint_weight", -0.1)):
+        with pytest.raises(ValueError, match=f"PhysicsParams.{name}"):
+            dataclasses.replace(PhysicsParams(), **{name: bad})
+    PhysicsParams(velocity_servo_gain=100.0)  # kp dt = 1 is the bound itself
+
+
+def test_the_servo_gains_come_from_the_firmware_robot():
+    # A robot twice as heavy as its firmware believes: the servo's force is computed for the
+    # nominal mass, so it accelerates half as fast at first; told the true mass, it matches the
+    # nominal robot's response exactly.
+    heavy = dataclasses.replace(RP, mass=2 * RP.mass)
+    scenario = load_scenario(open_scenario(), robot_radius=RP.radius)
+    physics = PhysicsParams(control_dt=0.01, substeps=1)
+    command = np.zeros((3, 2))
+    command[0] = [0.1 * RP.v_max, 0.0]
+
+    def first_speed(robot, firmware):
+        world = World(scenario, robot, physics, firmware=firmware)
+        world.step(command, velocity_mode=True)
+        return world.robot_state()[1][0, 0]
+
+    nominal = first_speed(RP, None)
+    assert first_speed(heavy, RP) == pytest.approx(0.5 * nominal, rel=1e-9)
+    assert first_speed(heavy, heavy) == pytest.approx(nominal, rel=1e-9)
+    with pytest.raises(TypeError, match="firmware"):
+        World(scenario, RP, physics, firmware="nominal")

@@ -3,21 +3,25 @@
 Top-down, gravity 0. Units are SI throughout: metres, seconds, kilograms, radians, newtons.
 
 * Robots (docs/method.md#robot-model, Eqs. 1-3): dynamic circle bodies whose centre is the axle
-  centre O_i. Each physics substep adds the wheel-torque accelerations of Eq. 3,
-  dv/dt = (tau_1 + tau_2) / (r m) along the heading and domega/dt = b (tau_1 - tau_2) / (r I),
-  then enforces the no-slip constraint of Eq. 1 by a lateral impulse bounded by wheel-ground
-  traction (|J| <= traction m g dt): a robot shoved harder than that slides sideways.
+  centre O_i. Each physics substep turns the wheel torques, after the DC-motor curve
+  (docs/method.md#motor-curve), into the body force (tau_1 + tau_2) / r along the heading and
+  the torque b (tau_1 - tau_2) / r of Eq. 3, which Chipmunk integrates inside its step. The
+  no-slip constraint of Eq. 1 is a groove joint limited to traction m g
+  (docs/method.md#traction), solved with the contacts: a robot shoved harder than that slides.
 * Object: one dynamic body at the polygon's centroid; a concave polygon is decomposed into convex
-  pymunk pieces. Ground friction is the top-down pymunk idiom: a PivotJoint and a GearJoint to the
-  static body with max_bias = 0, max_force = mu m g and a torque limit mu m g rho, where rho is
-  the polygon's support radius (the mean distance of its area from the centroid, i.e. the torque
-  of uniform Coulomb pressure in pure rotation).
+  pymunk pieces (``decomposition.convex_pieces``). Ground friction (docs/method.md#ground-friction):
+  a PivotJoint and a GearJoint to the static body with max_bias = 0, whose force and torque
+  limits are set every substep on the ellipsoidal limit surface with axes mu m g and
+  mu m g rho, rho the polygon's support radius (the mean distance of its area from the
+  centroid, i.e. the torque of uniform Coulomb pressure in pure rotation).
+* Contacts: every shape carries sqrt(contact_friction), so every pair's combined coefficient is
+  ``RobotParams.contact_friction``.
 * Obstacles and walls: static circles/polygons and four thick wall boxes outside the arena.
 
 Speed: the substep loop is the hot path (10 substeps per 0.1 s control step). It talks to
 Chipmunk through pymunk's cffi handles (``pymunk._chipmunk.lib`` and the raw pointers
-``Body._body``, ``Space._space``) with plain Python floats, which costs about what setting one
-velocity per robot through pymunk's public API does. Those handles are private pymunk API: they
+``Body._body``, ``Constraint._constraint``, ``Space._space``) with plain Python floats, which
+costs about what setting one velocity per robot through pymunk's public API does. Those handles are private pymunk API: they
 are looked up once, guarded, at import (``FAST_PATH_PROBLEM`` says why they are unavailable,
 else is None). Without them ``World(fast=True)`` runs the public-API path, which gives the same
 numbers about 2x slower, and ``World.fast`` is False. ``fast=False`` uses only the public API,
