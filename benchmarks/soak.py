@@ -10,8 +10,10 @@ Every env step draws uniform random actions in [-1, 1] from a generator seeded w
 reset draws a new random scenario. Per mode it reports: steps, episodes, steps with a
 non-finite observation, reward or state, the deepest contact overlap [m]
 (``World.max_penetration`` after every step), how many steps had a robot centre or the object's
-centroid outside the arena, the fastest robot [m/s] and yaw rate [rad/s], and steps/s. The
-goals: no NaN, no exits, overlap under 2 cm, and (velocity mode) speeds within 1.02 of the
+centroid outside the arena, the fastest forward speed [m/s] and yaw rate [rad/s] of a robot that
+touches nothing (what the wheels and the servo drive alone) and the fastest speed over the ground
+of any robot (which another robot's shove adds to), and steps/s. The goals: no NaN, no exits,
+overlap under 2 cm, and (velocity mode) free forward speed and yaw rate within 1.02 of the
 paper's limits.
 """
 
@@ -36,7 +38,7 @@ def soak(action_mode: str, steps: int, seed: int, max_cycles: int = 1000) -> dic
     env.reset(seed=seed)
     rng = np.random.default_rng(seed)
     agents = env.possible_agents
-    episodes, non_finite, exits, deepest, fastest, fastest_turn = 1, 0, 0, 0.0, 0.0, 0.0
+    episodes, non_finite, exits, deepest, fastest, forward, fastest_turn = 1, 0, 0, 0.0, 0.0, 0.0, 0.0
     start = time.perf_counter()
     for k in range(steps):
         actions = rng.uniform(-1.0, 1.0, (3, 2)).astype(np.float32)
@@ -53,7 +55,13 @@ def soak(action_mode: str, steps: int, seed: int, max_cycles: int = 1000) -> dic
             exits += 1
         deepest = max(deepest, world.max_penetration())
         fastest = max(fastest, float(np.hypot(velocities[:, 0], velocities[:, 1]).max()))
-        fastest_turn = max(fastest_turn, float(np.abs(rates).max()))
+        heading_speed = velocities[:, 0] * np.cos(poses[:, 2]) + velocities[:, 1] * np.sin(poses[:, 2])
+        for i, body in enumerate(world.robot_bodies):
+            touching = []
+            body.each_arbiter(touching.append)
+            if not touching:
+                forward = max(forward, abs(float(heading_speed[i])))
+                fastest_turn = max(fastest_turn, abs(float(rates[i])))
         if not env.agents and k < steps - 1:
             env.reset()
             episodes += 1
@@ -61,8 +69,9 @@ def soak(action_mode: str, steps: int, seed: int, max_cycles: int = 1000) -> dic
     robot = env.robot
     return {"action_mode": action_mode, "steps": steps, "episodes": episodes, "seed": seed,
             "non_finite_steps": non_finite, "exit_steps": exits, "max_penetration_m": deepest,
-            "max_speed_m_s": fastest, "max_yaw_rate_rad_s": fastest_turn,
-            "max_speed_over_v_max": fastest / robot.v_max, "max_yaw_rate_over_omega_max": fastest_turn / robot.omega_max,
+            "max_free_forward_speed_m_s": forward, "max_ground_speed_m_s": fastest, "max_free_yaw_rate_rad_s": fastest_turn,
+            "max_free_forward_speed_over_v_max": forward / robot.v_max,
+            "max_free_yaw_rate_over_omega_max": fastest_turn / robot.omega_max,
             "steps_per_s": steps / elapsed}
 
 
@@ -86,8 +95,9 @@ def main(argv=None) -> int:
     for r in results:
         print(f"{r['action_mode']:8s} {r['steps']} steps, {r['episodes']} episodes: non-finite {r['non_finite_steps']}, "
               f"exits {r['exit_steps']}, deepest overlap {r['max_penetration_m'] * 1000:.2f} mm, "
-              f"fastest {r['max_speed_m_s']:.4f} m/s ({r['max_speed_over_v_max']:.3f} v_max), "
-              f"yaw {r['max_yaw_rate_rad_s']:.3f} rad/s ({r['max_yaw_rate_over_omega_max']:.3f} omega_max), "
+              f"free robots: forward {r['max_free_forward_speed_m_s']:.4f} m/s ({r['max_free_forward_speed_over_v_max']:.3f} v_max), "
+              f"yaw {r['max_free_yaw_rate_rad_s']:.3f} rad/s ({r['max_free_yaw_rate_over_omega_max']:.3f} omega_max); "
+              f"any robot over the ground {r['max_ground_speed_m_s']:.4f} m/s, "
               f"{r['steps_per_s']:.0f} steps/s")
     if args.out:
         write_json(args.out, {"command": "python -m benchmarks.soak " + " ".join(sys.argv[1:] if argv is None else argv),

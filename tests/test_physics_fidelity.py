@@ -11,22 +11,14 @@ import math
 import numpy as np
 import pytest
 
+from benchmarks.physics_report import (BLOCK, OLD_SERVO, PUSH, broadside, push_off_centre,
+                                       rise_time, step_response, wheel_torque_for_push, world_of)
 from envs.transport.params import GRAVITY, PAPER_ROBOT
 from envs.transport.scenario import load_scenario
 from envs.transport.world import PhysicsParams, World
 from tests.conftest import open_scenario
 
 RP = PAPER_ROBOT
-BLOCK = [[4.8, 4.8], [5.4, 4.8], [5.4, 5.4], [4.8, 5.4]]  # 0.6 m square, centroid (5.1, 5.1)
-
-
-def world_of(robot=RP, physics=PhysicsParams(), **overrides) -> World:
-    return World(load_scenario(open_scenario(**overrides), robot_radius=robot.radius), robot, physics)
-
-
-def wheel_torque_for_push(force: float) -> float:
-    """Per-wheel torque [N m] for a straight push of ``force`` [N] at rest (Eq. 3: F = 2 tau / r)."""
-    return 0.5 * force * RP.wheel_radius
 
 
 # ---------------------------------------------------------------- 1. static friction holds
@@ -64,25 +56,6 @@ def test_above_mu_m_g_the_push_accelerates_the_block_by_the_kinetic_balance(fact
 
 
 # ---------------------------------------------------------------- 2. traction holds
-def broadside(traction: float, steps: int) -> tuple[float, float]:
-    """Robot 0 (facing +y) pushes robot 1 (facing +x, touching it from below) sideways with a
-    torque action of 0.5 (10.5 N at rest): robot 1's sideways travel [m] after one settling
-    second and over the next ``steps`` control steps, and its final sideways speed [m/s]."""
-    robot = dataclasses.replace(RP, traction=traction)
-    world = world_of(robot=robot, robots=[[3.0, 1.0 - 2 * RP.radius, math.pi / 2], [3.0, 1.0, 0.0], [1.0, 5.0, 0.0]])
-    tau = np.zeros((3, 2))
-    tau[0] = 0.5 * RP.tau_max
-    for _ in range(10):
-        world.step(tau, velocity_mode=False)
-    y1 = world.robot_bodies[1].position.y
-    for _ in range(steps):
-        world.step(tau, velocity_mode=False)
-    return world.robot_bodies[1].position.y - y1, world.robot_bodies[1].velocity.y
-
-
-PUSH = 2 * 0.5 * RP.tau_max / RP.wheel_radius  # 10.5 N
-
-
 @pytest.mark.parametrize("share", [PUSH / (RP.traction * RP.mass * GRAVITY), 0.9])
 def test_traction_holds_a_steady_side_push_below_the_limit(share):
     # 18 % of the default 59 N traction (the failure: 837 mm in 60 s), and 90 % of a lowered one.
@@ -145,28 +118,6 @@ def test_the_motor_curve_parameters_are_validated():
 
 
 # ---------------------------------------------------------------- 4. the limit surface
-def push_off_centre(lever: float, seconds: float = 30.0) -> tuple[World, np.ndarray]:
-    """A 1.2 m x 0.6 m, 3 kg block (friction 0.4) pushed along its long body axis through a point
-    ``lever`` [m] to the side of the centroid, by a force servoed to hold 0.02 m/s; (world, the
-    body-frame [vx, vy, omega] at the end)."""
-    world = world_of(arena=[20.0, 20.0], physics=PhysicsParams(control_dt=0.01, substeps=1),
-                     object={"vertices": [[9.4, 9.7], [10.6, 9.7], [10.6, 10.3], [9.4, 10.3]], "mass": 3.0,
-                             "friction": 0.4})
-    body = world.object_body
-    f_max = world.object_friction_limits[0]
-
-    def body_twist() -> np.ndarray:
-        c, s = math.cos(body.angle), math.sin(body.angle)
-        vx, vy = body.velocity
-        return np.array([vx * c + vy * s, vy * c - vx * s, body.angular_velocity])
-
-    for _ in range(int(seconds / 0.01)):
-        force = f_max + 200.0 * (0.02 - body_twist()[0])
-        body.apply_force_at_local_point((force, 0.0), (-0.6, lever))
-        world.step(np.zeros((3, 2)), velocity_mode=False)
-    return world, body_twist()
-
-
 @pytest.mark.parametrize("lever", [0.05, 0.1, 0.2])
 def test_an_off_centre_push_turns_the_object_as_the_limit_surface_predicts(lever):
     # Quasi-static sliding on the ellipse (F / f_max)^2 + (M / m_max)^2 = 1 with maximum
@@ -251,37 +202,6 @@ def test_the_object_slides_along_a_wall_with_the_contact_coefficient():
 
 
 # ---------------------------------------------------------------- 6. the velocity servo
-def step_response(physics: PhysicsParams, target: tuple[float, float], start=(0.0, 0.0), steps: int = 150):
-    """Robot 0's body velocity normalised by ``target``'s nonzero entry, every 10 ms after the
-    set-point jumps from ``start`` (held 1.5 s first) to ``target``."""
-    world = World(load_scenario(open_scenario(), robot_radius=RP.radius), RP,
-                  dataclasses.replace(physics, control_dt=0.01, substeps=1))
-    command = np.zeros((3, 2))
-    command[0] = start
-    for _ in range(150):
-        world.step(command, velocity_mode=True)
-    command[0] = target
-    index = 0 if target[0] else 1
-    out = []
-    for _ in range(steps):
-        world.step(command, velocity_mode=True)
-        poses, vel, w = world.robot_state()
-        v = vel[0, 0] * math.cos(poses[0, 2]) + vel[0, 1] * math.sin(poses[0, 2])
-        out.append((v, w[0])[index] / target[index])
-    return np.array(out)
-
-
-def rise_time(response: np.ndarray, level: float = 0.9) -> float:
-    """First time [s] the response reaches ``level``, linearly interpolated between 10 ms samples."""
-    k = int(np.argmax(response >= level))
-    before = response[k - 1] if k > 0 else 0.0
-    return 0.01 * (k + (level - before) / (response[k] - before))
-
-
-OLD_SERVO = PhysicsParams(velocity_servo_gain=40.0, velocity_servo_integral_time=0.1, velocity_servo_setpoint_weight=1.0)
-"""Round 2's servo: the plain PI law, critically damped with T = 50 ms (kp = 2 / T, ki = 1 / T^2)."""
-
-
 def test_velocity_steps_peak_within_two_percent_of_the_set_point():
     for target, start in (((RP.v_max, 0.0), (0.0, 0.0)), ((RP.v_max, 0.0), (-RP.v_max, 0.0)),
                           ((0.1 * RP.v_max, 0.0), (0.0, 0.0)), ((0.0, RP.omega_max), (0.0, 0.0)),

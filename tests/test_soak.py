@@ -18,7 +18,7 @@ def test_random_steps_stay_finite_shallow_and_inside(action_mode):
     assert result["non_finite_steps"] == 0 and result["exit_steps"] == 0
     assert result["max_penetration_m"] < 0.02
     if action_mode == "velocity":
-        assert result["max_speed_over_v_max"] <= 1.02 and result["max_yaw_rate_over_omega_max"] <= 1.02
+        assert result["max_free_forward_speed_over_v_max"] <= 1.02 and result["max_free_yaw_rate_over_omega_max"] <= 1.02
     else:  # fast robots hit things here (velocity mode's rarely touch anything in 6000 steps)
         assert result["max_penetration_m"] > 0.0
-        assert result["max_speed_m_s"] <= PAPER_ROBOT.top_speed * 1.001
+        assert result["max_free_forward_speed_m_s"] <= PAPER_ROBOT.top_speed * 1.001
