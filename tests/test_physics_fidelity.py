@@ -11,8 +11,8 @@ import math
 import numpy as np
 import pytest
 
-from benchmarks.physics_report import (BLOCK, OLD_SERVO, PUSH, broadside, push_off_centre,
-                                       rise_time, step_response, wheel_torque_for_push, world_of)
+from benchmarks.physics_report import (BLOCK, OLD_SERVO, PUSH, broadside, push_off_centre, rise_time,
+                                       step_response, wall_slide, wheel_torque_for_push, world_of)
 from envs.transport.params import GRAVITY, PAPER_ROBOT
 from envs.transport.scenario import load_scenario
 from envs.transport.world import PhysicsParams, World
@@ -190,15 +190,9 @@ def test_the_object_slides_along_a_wall_with_the_contact_coefficient():
     # A frictionless-ground block pressed onto the left wall with N = 20 N and pulled along it
     # with T = 15 N: a = (T - mu N) / m, mu = contact_friction = 0.5 (Chipmunk's 0.5 x 0.5 = 0.25
     # would give 3.3 m/s^2 instead of 1.67).
-    world = world_of(physics=PhysicsParams(control_dt=0.01, substeps=1),
-                     object={"vertices": [[0.0005, 2.0], [0.6005, 2.0], [0.6005, 2.6], [0.0005, 2.6]], "mass": 3.0,
-                             "friction": 0.0}, robots=[[3.0, 1.0, 0.0], [3.0, 3.0, 0.0], [3.0, 5.0, 0.0]])
-    body = world.object_body
-    normal, pull, m = 20.0, 15.0, 3.0
-    for _ in range(30):
-        body.apply_force_at_local_point((-normal, pull), (0.0, 0.0))
-        world.step(np.zeros((3, 2)), velocity_mode=False)
-    assert body.velocity.y / 0.3 == pytest.approx((pull - RP.contact_friction * normal) / m, rel=0.02)
+    slide = wall_slide()  # benchmarks/physics_report.py: 30 steps of 10 ms, one substep each
+    assert slide["coulomb_m_s2"] == pytest.approx((15.0 - RP.contact_friction * 20.0) / 3.0, rel=1e-12)
+    assert slide["acceleration_m_s2"] == pytest.approx(slide["coulomb_m_s2"], rel=0.02)
 
 
 # ---------------------------------------------------------------- 6. the velocity servo

@@ -219,13 +219,14 @@ class TransportEnv(ParallelEnv, EzPickle):
     * v0 (infos flattened): ``infos[a]["reward_terms"]`` (a nested dict) became the flat
       ``reward_progress`` ... ``reward_total`` entries; rewards, observations and dynamics are
       unchanged, so the version number was kept.
-    * v0 (domain randomization): the optional ``randomization`` argument and
-      ``Snapshot.randomization``; off by default, with everything else unchanged bit for bit.
     * v1 (physics fidelity): static friction that holds (wheel forces solved with the
       contacts), traction as a solver constraint, a DC-motor curve (top speed 0.70 m/s), one
       limit surface for the object's sliding and turning friction, every contact pair at the
-      documented 0.5, a velocity servo without overshoot, and domain randomization drawing
-      against this physics. Dynamics changed, so results are not comparable with v0's.
+      documented 0.5, a velocity servo without overshoot; scenarios outside the documented
+      ranges, non-numeric actions and a goal reached at the start are errors; the AEC form
+      raises on the turn a bad action is given; and the optional ``randomization`` argument
+      (``Snapshot.randomization``). Dynamics changed, so results are not comparable with v0's,
+      and ``envs.transport_v0`` now raises ImportError naming v1.
     """
 
     metadata = {

@@ -134,7 +134,7 @@ def _substeps(space, handles, accessors, items, servo, motor, friction, substeps
     set_angle, get_impulse, set_max_force, step): Chipmunk's cffi functions on raw pointers (the
     fast path) or pymunk's public API on Body/Constraint/Space objects (the reference path); the
     arithmetic is the same, so both give bitwise-identical results (tested). ``handles`` is
-    (robots, groove bodies, (object, pivot, gear)) in that path's form.
+    (robots, traction rails, (object, pivot, gear)) in that path's form.
 
     Torque mode (``servo`` None): ``items`` rows are (robot, tau_1, tau_2), the commanded wheel
     torques [N m]. Velocity mode: rows are (robot, v_d, w_d) and ``servo`` is
@@ -155,7 +155,7 @@ def _substeps(space, handles, accessors, items, servo, motor, friction, substeps
     multiplier (monotone from below, a few iterations).
     """
     get_angle, get_vel, get_w, set_force, set_torque, set_angle, get_impulse, set_max_force, step = accessors
-    robots, grooves, (obj, pivot, gear) = handles
+    robots, rails, (obj, pivot, gear) = handles
     cos, sin, sqrt = math.cos, math.sin, math.sqrt
     if friction is not None:
         f_max, m_max, inv_m, inv_i, budget, touches = friction
@@ -163,7 +163,7 @@ def _substeps(space, handles, accessors, items, servo, motor, friction, substeps
         sf, sm = f_max * dt, m_max * dt
         alpha, beta = inv_m * sf * sf, inv_i * sm * sm
         inv_a2, inv_b2 = 1.0 / (alpha * alpha), 1.0 / (beta * beta)
-    rows = [(robots[i], grooves[i], i, a0, a1) for i, a0, a1 in items]
+    rows = [(robots[i], rails[i], i, a0, a1) for i, a0, a1 in items]
     inv_r, b_r, tau_max, inv_w0, viscous, scale = motor
     # Wheel speeds s = (v +- b omega) / r (Eq. 2) enter only as x = s tau_max / s0, the torque
     # the motor's back-EMF takes off the envelope, and the viscous loss c s = x kv.
