@@ -162,11 +162,12 @@ def report() -> dict:
         surface[f"lever {lever} m"] = {"omega_over_v": omega / vx, "limit_surface": -lever / world.object_support_radius**2}
     out["limit_surface"] = surface
     out["wall_slide"] = wall_slide()
-    out["velocity_servo"] = {label: {"now_rise_90_s": rise_time(step_response(PhysicsParams(), target, start)),
-                                     "now_peak": float(step_response(PhysicsParams(), target, start).max()),
-                                     "round2_rise_90_s": rise_time(step_response(OLD_SERVO, target, start)),
-                                     "round2_peak": float(step_response(OLD_SERVO, target, start).max())}
-                             for label, target, start in SERVO_STEPS}
+    servo = {}
+    for label, target, start in SERVO_STEPS:
+        now, round2 = step_response(PhysicsParams(), target, start), step_response(OLD_SERVO, target, start)
+        servo[label] = {"now_rise_90_s": rise_time(now), "now_peak": float(now.max()),
+                        "round2_rise_90_s": rise_time(round2), "round2_peak": float(round2.max())}
+    out["velocity_servo"] = servo
     return out
 
 

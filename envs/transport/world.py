@@ -180,21 +180,22 @@ def _substeps(space, handles, accessors, items, servo, motor, friction, substeps
             v = vel.x * c + vel.y * s
             x1 = v * ka + w * kb
             x2 = v * ka - w * kb
-            # DC-motor envelope: tau in [-tau_max min(1, 1 + s / s0), tau_max min(1, 1 - s / s0)].
+            # DC-motor envelope: tau in [lo, hi] = [-tau_max min(1, 1 + s / s0), tau_max min(1, 1 - s / s0)].
+            if x1 > 0.0:
+                hi1 = tau_max - x1
+                lo1 = -tau_max
+            else:
+                hi1 = tau_max
+                lo1 = -tau_max - x1
+            if x2 > 0.0:
+                hi2 = tau_max - x2
+                lo2 = -tau_max
+            else:
+                hi2 = tau_max
+                lo2 = -tau_max - x2
             if servo is None:
-                # |command| <= tau_max, so only the bound on the side the wheel turns can bind.
-                t1 = a0
-                t2 = a1
-                if x1 > 0.0:
-                    if t1 > tau_max - x1:
-                        t1 = tau_max - x1
-                elif t1 < -tau_max - x1:
-                    t1 = -tau_max - x1
-                if x2 > 0.0:
-                    if t2 > tau_max - x2:
-                        t2 = tau_max - x2
-                elif t2 < -tau_max - x2:
-                    t2 = -tau_max - x2
+                t1 = hi1 if a0 > hi1 else lo1 if a0 < lo1 else a0
+                t2 = hi2 if a1 > hi2 else lo2 if a1 < lo2 else a1
             else:
                 # PI servo on (v, omega) with set-point weighting (docs/method.md#velocity-servo):
                 # u = kp (weight r - y) + ki int (r - y), tau = A^-1 u, both wheels scaled together
@@ -205,33 +206,10 @@ def _substeps(space, handles, accessors, items, servo, motor, friction, substeps
                 t1 = t1v + t1w
                 t2 = t1v - t1w
                 # The largest k <= 1 that puts k t1 and k t2 inside their envelopes.
-                k = 1.0
-                if x1 > 0.0:
-                    if t1 > tau_max - x1:
-                        k = (tau_max - x1) / t1
-                    elif t1 < -tau_max:
-                        k = -tau_max / t1
-                elif t1 > tau_max:
-                    k = tau_max / t1
-                elif t1 < -tau_max - x1:
-                    k = (-tau_max - x1) / t1
-                if x2 > 0.0:
-                    if t2 > tau_max - x2:
-                        k2 = (tau_max - x2) / t2
-                        if k2 < k:
-                            k = k2
-                    elif t2 < -tau_max:
-                        k2 = -tau_max / t2
-                        if k2 < k:
-                            k = k2
-                elif t2 > tau_max:
-                    k2 = tau_max / t2
-                    if k2 < k:
-                        k = k2
-                elif t2 < -tau_max - x2:
-                    k2 = (-tau_max - x2) / t2
-                    if k2 < k:
-                        k = k2
+                k = hi1 / t1 if t1 > hi1 else lo1 / t1 if t1 < lo1 else 1.0
+                k2 = hi2 / t2 if t2 > hi2 else lo2 / t2 if t2 < lo2 else 1.0
+                if k2 < k:
+                    k = k2
                 if k < 1.0:
                     if k < 0.0:  # a wheel driven past its no-load speed: the envelope excludes 0 too
                         k = 0.0
@@ -254,10 +232,10 @@ def _substeps(space, handles, accessors, items, servo, motor, friction, substeps
         # again and the limits stay at their maxima.
         if friction is not None and (n == 0 or budget[2] or touches[0] or touches[1] or touches[2]):
             ov = get_vel(obj)
-            s = sqrt(ov.x * ov.x + ov.y * ov.y) + get_impulse(pivot) * inv_m
-            r = abs(get_w(obj)) + get_impulse(gear) * inv_i
-            S = s * sf
-            R = r * sm
+            slide = sqrt(ov.x * ov.x + ov.y * ov.y) + get_impulse(pivot) * inv_m  # frictionless twist
+            spin = abs(get_w(obj)) + get_impulse(gear) * inv_i
+            S = slide * sf
+            R = spin * sm
             if S * S * inv_a2 + R * R * inv_b2 <= 1.0:  # sticks: hold with the whole budget
                 fb = f_max
                 mb = m_max
@@ -379,6 +357,7 @@ class World:
         self._add_object()
         self._add_robots()
         self._install_contact_handlers()
+        self._loop_constants()
 
     # ------------------------------------------------------------------ building
     def _add_walls(self) -> None:
@@ -544,7 +523,8 @@ class World:
 
         Args:
             command: (3, 2) float array. Torque mode (``velocity_mode=False``): commanded wheel
-                torques (tau_1 right, tau_2 left) [N m], already within +-tau_max. Velocity mode:
+                torques (tau_1 right, tau_2 left) [N m] (the motor envelope clips them to
+                +-tau_max and less). Velocity mode:
                 body-velocity set-points (v [m/s], omega [rad/s]), realised by the robot's
                 firmware servo: every substep a PI law u = kp (w r - y) + ki int (r - y) on the
                 velocity y = (v, omega) with set-point r (kp = ``velocity_servo_gain``,
@@ -561,32 +541,28 @@ class World:
         in the direction it turns), less the viscous loss ``viscous_friction`` s, times
         ``motor_scale`` before the loss.
         """
-        rp = self.robot
-        dt = self.physics.substep_dt
-        r, b = rp.wheel_radius, rp.half_axle
-        cmd = np.asarray(command, dtype=float).tolist()
-        tm = rp.tau_max
-        if not velocity_mode:  # the loop relies on |tau| <= tau_max
-            cmd = [[min(max(a0, -tm), tm), min(max(a1, -tm), tm)] for a0, a1 in cmd]
-        items = [(i, a0, a1) for i, (a0, a1) in enumerate(cmd)]
-        if velocity_mode:
-            # tau = A^-1 u = r [[m/2, I/2b], [m/2, -I/2b]] u.
-            kp = self.physics.velocity_servo_gain
-            ki = kp / self.physics.velocity_servo_integral_time
-            fw = self.firmware
-            hv, hw = 0.5 * fw.wheel_radius * fw.mass, 0.5 * fw.wheel_radius * fw.inertia / fw.half_axle
-            servo = (hv * kp, hw * kp, hv * ki, hw * ki, self.physics.velocity_servo_setpoint_weight,
-                     self._servo_integrals)
-        else:
-            servo = None
-        motor = (1.0 / r, b / r, rp.tau_max, 1.0 / rp.no_load_speed, rp.viscous_friction, self.motor_scale)
-        f_max, m_max = self.object_friction_limits
-        body = self.object_body
-        friction = (f_max, m_max, 1.0 / body.mass, 1.0 / body.moment, self._friction_budget,
-                    self._object_touches) if f_max > 0 else None
+        items = [(i, a0, a1) for i, (a0, a1) in enumerate(np.asarray(command, dtype=float).tolist())]
         accessors = _FAST[0] if self.fast else _PUBLIC
         space = self.space._space if self.fast else self.space
-        _substeps(space, self._handles, accessors, items, servo, motor, friction, self.physics.substeps, dt)
+        _substeps(space, self._handles, accessors, items, self._servo if velocity_mode else None, self._motor,
+                  self._friction, self.physics.substeps, self.physics.substep_dt)
+
+    def _loop_constants(self) -> None:
+        """The substep loop's per-world constants (``_substeps``' ``servo``, ``motor`` and
+        ``friction``), computed once: they depend only on the parameters the world was built with."""
+        rp, fw = self.robot, self.firmware
+        # Velocity servo: tau = A^-1 u = r [[m/2, I/2b], [m/2, -I/2b]] u, with the firmware's robot.
+        kp = self.physics.velocity_servo_gain
+        ki = kp / self.physics.velocity_servo_integral_time
+        hv, hw = 0.5 * fw.wheel_radius * fw.mass, 0.5 * fw.wheel_radius * fw.inertia / fw.half_axle
+        self._servo = (hv * kp, hw * kp, hv * ki, hw * ki, self.physics.velocity_servo_setpoint_weight,
+                       self._servo_integrals)
+        self._motor = (1.0 / rp.wheel_radius, rp.half_axle / rp.wheel_radius, rp.tau_max, 1.0 / rp.no_load_speed,
+                       rp.viscous_friction, self.motor_scale)
+        f_max, m_max = self.object_friction_limits
+        body = self.object_body
+        self._friction = (f_max, m_max, 1.0 / body.mass, 1.0 / body.moment, self._friction_budget,
+                          self._object_touches) if f_max > 0 else None
 
     # ------------------------------------------------------------------ reading
     def robot_state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
