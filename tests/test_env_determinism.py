@@ -1,4 +1,4 @@
-"""Determinism over whole episodes, pickling, and the fast physics path."""
+"""Determinism over whole episodes, and pickling (the kernels: tests/test_kernel.py)."""
 
 from __future__ import annotations
 
@@ -11,9 +11,7 @@ import numpy as np
 import pytest
 
 from envs import transport_v1
-from envs.transport import world as world_module
 from envs.transport.generator import DEFAULT_RANDOM_PARAMS, RandomScenarioParams, random_scenario
-from envs.transport.world import World
 from tests.conftest import ACTION_MODES
 
 
@@ -114,31 +112,3 @@ def test_pickle_round_trip_through_subprocess(tmp_path):
     assert np.array_equal(obs, child["obs"]) and np.array_equal(rew, child["rew"])
 
 
-def _world_trajectory(env, fast: bool, velocity_mode: bool, steps: int = 200):
-    """The world's robot and object states after each of ``steps`` seeded random commands."""
-    world = World(env.scenario, env.robot, env.physics, fast=fast)
-    rng = np.random.default_rng(0)
-    scale = np.array([env.robot.v_max, env.robot.omega_max]) if velocity_mode else env.robot.tau_max
-    states = []
-    for _ in range(steps):
-        world.step(rng.uniform(-1, 1, (3, 2)) * scale, velocity_mode=velocity_mode)
-        states.append(np.concatenate([*(a.ravel() for a in world.robot_state()), *world.object_state()]))
-    return world, np.array(states)
-
-
-@pytest.mark.parametrize("velocity_mode", [False, True])
-def test_fast_physics_path_equals_public_api(velocity_mode, monkeypatch):
-    assert world_module.FAST_PATH_PROBLEM is None, world_module.FAST_PATH_PROBLEM
-    env = transport_v1.parallel_env(scenario="paper_concave")
-    env.reset(seed=0)
-    fast_world, fast = _world_trajectory(env, True, velocity_mode)
-    assert fast_world.fast
-    # fast=False must not touch the private handles (stepping nor reading): run it with them gone,
-    # and also a fast=True world that finds them gone (it falls back to the public path).
-    monkeypatch.setattr(world_module, "_FAST", None)
-    public_world, public = _world_trajectory(env, False, velocity_mode)
-    fallback_world, fallback = _world_trajectory(env, True, velocity_mode)
-    assert not public_world.fast and not fallback_world.fast
-    assert np.array_equal(fast, public) and np.array_equal(fast, fallback)  # every step, bit for bit
-    moved = np.abs(fast[-1, :9].reshape(3, 3)[:, :2] - np.array(env.scenario.robots)[:, :2]).max()
-    assert moved > 0.05

@@ -13,7 +13,8 @@ from gymnasium.utils import EzPickle, seeding
 from pettingzoo import ParallelEnv
 
 from .angles import wrap_angle
-from .observation import ObservationParams, RangeSensor, agent_layout, perimeter_points, state_layout
+from .batch import StepBatch
+from .observation import ObservationParams, RangeSensor, agent_layout, state_layout
 from .params import PAPER_ROBOT, RobotParams
 from .generator import DEFAULT_RANDOM_PARAMS, RandomScenarioParams, random_scenario
 from .randomization import (
@@ -248,6 +249,7 @@ class TransportEnv(ParallelEnv, EzPickle):
         reward: RewardWeights = RewardWeights(),
         generator: RandomScenarioParams | None = None,
         randomization: str | Randomization | None = None,
+        _batch: tuple | None = None,
     ):
         EzPickle.__init__(self, scenario=scenario, action_mode=action_mode, render_mode=render_mode,
                           max_cycles=max_cycles, robot=robot, physics=physics, observation=observation,
@@ -295,11 +297,14 @@ class TransportEnv(ParallelEnv, EzPickle):
         self.state_space = spaces.Box(self.state_layout.low, self.state_layout.high, dtype=np.float32)
         self._action_spaces = {a: spaces.Box(-1.0, 1.0, (2,), dtype=np.float32) for a in AGENTS}
         self._observation_spaces = {a: self._obs_space for a in AGENTS}
-        self._init_observation_buffers()
         if action_mode == "torque":
             self._action_scale = np.array([robot.tau_max, robot.tau_max])
         else:
             self._action_scale = np.array([robot.v_max, robot.omega_max])
+        # The step's arrays: a batch of one of its own, or row k of a vector env's batch.
+        self._batch, self._row = (StepBatch(1), 0) if _batch is None else _batch
+        self._batch.attach(self._row, self)
+        self._rows = np.array([self._row])
         self.world: World | None = None
         self.scenario: Scenario | None = None
         self._renderer = None
@@ -338,27 +343,24 @@ class TransportEnv(ParallelEnv, EzPickle):
             if self.random_scenarios else self._fixed_scenario
         self.scenario = scenario
         truth = nominal_physics(scenario, self.robot)
+        slot = (self._batch.physics, self._row)
         if self.randomization is None:
-            self.world = World(scenario, self.robot, self.physics)
+            self.world = World(scenario, self.robot, self.physics, batch=slot)
         else:
             truth = draw_physics(self.randomization, self._randomization_rng, truth)
             self._noise_rng = np.random.default_rng(int(self._randomization_rng.integers(2**63)))
             self.world = World(truth.scenario(scenario), truth.robot(self.robot), self.physics,
-                               motor_scale=truth.motor_scale, firmware=self.robot)
+                               motor_scale=truth.motor_scale, firmware=self.robot, batch=slot)
         self._truth = truth
         self._truth_dict = truth.as_dict()
-        self._goal = np.array(scenario.goal, dtype=float)
-        self._sensor = RangeSensor(scenario, self.robot.radius, self.obs_params)
-        self._shape_local = perimeter_points(self.world.object_local_vertices, self.obs_params.n_shape_points)
+        self._sensor = RangeSensor(scenario)
         self.agents = list(self.possible_agents)
         self._needs_reset = False
-        self._steps = 0
-        self._read_world()
-        self._distance = self._goal_distance()
+        self._batch.begin(self._row, self)
         self._trail: list[np.ndarray] = []
         if self._renderer is not None:
             self._renderer.reset(self)
-        observations = self._observations()
+        observations = self._split(self._batch.observations(self._rows)[0])
         zero = dict.fromkeys(REWARD_INFO_KEYS, 0.0)
         infos = {a: {"is_success": False, **zero, "contacts": len(self.world.contact_pairs),
                      "collisions": 0} for a in self.agents}
@@ -377,35 +379,19 @@ class TransportEnv(ParallelEnv, EzPickle):
             raise RuntimeError("step() called before reset(): call env.reset() first")
         if not self.agents:
             raise RuntimeError("step() called after the episode ended (all agents are done): call env.reset()")
+        if self._batch.n != 1:
+            raise RuntimeError("this env is a world of a vector env: step the vector env (TransportVectorEnv.step)")
         command = self._validate_actions(actions)
-        world = self.world
-        applied = command
-        if self._truth.actuation_noise_std > 0.0:
-            noise = self._truth.actuation_noise_std * self._noise_rng.standard_normal((3, 2))
-            applied = np.clip(command + noise, -1.0, 1.0)
-        world.step(applied * self._action_scale, velocity_mode=self.action_mode == "velocity")
-        self._steps += 1
-        self._read_world()
-        distance = self._goal_distance()
-        success = distance <= self.scenario.goal_tolerance
-        w = self.reward_weights
-        terms = {
-            "reward_progress": w.progress * (self._distance - distance),
-            "reward_success": w.success if success else 0.0,
-            "reward_contact": -w.contact * len(world.contact_pairs),
-            "reward_effort": -w.effort * float((command * command).sum()) / 3.0,
-        }
-        terms["reward_total"] = sum(terms.values())  # left to right, as the terms are listed
-        self._distance = distance
-        truncated = self._steps >= self.max_cycles and not success
-        observations = self._observations()
+        obs, total, success, truncated, info = self._batch.step(command[None])
+        success, truncated = bool(success[0]), bool(truncated[0])
+        terms = {key: float(info[key][0]) for key in REWARD_INFO_KEYS}
+        contacts, collisions = int(info["contacts"][0]), int(info["collisions"][0])
+        observations = self._split(obs[0])
         agents = self.agents
         rewards = {a: terms["reward_total"] for a in agents}
-        terminations = {a: bool(success) for a in agents}
-        truncations = {a: bool(truncated) for a in agents}
-        infos = {a: {"is_success": bool(success), **terms,
-                     "contacts": len(world.contact_pairs), "collisions": world.collision_count}
-                 for a in agents}
+        terminations = {a: success for a in agents}
+        truncations = {a: truncated for a in agents}
+        infos = {a: {"is_success": success, **terms, "contacts": contacts, "collisions": collisions} for a in agents}
         if self.render_mode is not None:
             self._trail.append(np.vstack([self._poses[:, :2], self._object_pose[:2]]))
         if success or truncated:
@@ -465,107 +451,52 @@ class TransportEnv(ParallelEnv, EzPickle):
         return a
 
     # ------------------------------------------------------------------ observation
-    def _read_world(self) -> None:
-        poses, vel, w = self.world.robot_state()
-        c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
-        self._poses = poses
-        self._cos_sin = (c, s)
-        self._v = vel[:, 0] * c + vel[:, 1] * s
-        self._lateral = vel[:, 1] * c - vel[:, 0] * s
-        self._w = w
-        self._object_pose, self._object_vel = self.world.object_state()
-        cp, sp = math.cos(self._object_pose[2]), math.sin(self._object_pose[2])
-        self._shape_world = self._shape_local @ np.array([[cp, sp], [-sp, cp]]) + self._object_pose[:2]
-
-    def _goal_distance(self) -> float:
-        return float(math.hypot(self._goal[0] - self._object_pose[0], self._goal[1] - self._object_pose[1]))
-
-    def _observations(self) -> dict:
-        poses, (c, s) = self._poses, self._cos_sin
-        obj, objv = self._object_pose, self._object_vel
-        # World-frame points and vectors that every robot sees in its own frame:
-        # row 0 object centroid, rows 1..K shape points, row K+1 robot 0, ..., K+3 robot 2 (points);
-        # then the object velocity and goal - centroid (vectors, not shifted).
-        K = self.obs_params.n_shape_points
-        pts = self._pts_buf
-        pts[0] = obj[:2]
-        pts[1:K + 1] = self._shape_world
-        pts[K + 1:K + 4] = poses[:, :2]
-        pts[K + 4] = objv[:2]
-        pts[K + 5] = self._goal - obj[:2]
-        rel = pts[None, :, :] - poses[:, None, :2] * self._is_point
-        cc, ss = c[:, None], s[:, None]
-        rx = cc * rel[..., 0] + ss * rel[..., 1]  # (3, M) robot frame x
-        ry = cc * rel[..., 1] - ss * rel[..., 0]
-        out = self._obs_buf
-        o = self._obs_index
-        out[:, 0] = self._v
-        out[:, 1] = self._w
-        out[:, 2] = rx[:, 0]
-        out[:, 3] = ry[:, 0]
-        rel_heading = obj[2] - poses[:, 2]
-        out[:, 4] = np.cos(rel_heading)
-        out[:, 5] = np.sin(rel_heading)
-        out[:, 6] = rx[:, K + 4]
-        out[:, 7] = ry[:, K + 4]
-        out[:, 8] = objv[2]
-        out[:, o["shape_x"]] = rx[:, 1:K + 1]
-        out[:, o["shape_y"]] = ry[:, 1:K + 1]
-        out[:, o["goal"]] = rx[:, K + 5]
-        out[:, o["goal"] + 1] = ry[:, K + 5]
-        # Other robots j = i+1, i+2 (mod 3), each x, y, cos, sin, v, omega.
-        j = self._others  # (3, 2)
-        rows = self._rows
-        dth = poses[j, 2] - poses[rows, 2]
-        base = o["others"]
-        out[:, base:base + 12:6] = rx[rows, K + 1 + j]
-        out[:, base + 1:base + 12:6] = ry[rows, K + 1 + j]
-        out[:, base + 2:base + 12:6] = np.cos(dth)
-        out[:, base + 3:base + 12:6] = np.sin(dth)
-        out[:, base + 4:base + 12:6] = self._v[j]
-        out[:, base + 5:base + 12:6] = self._w[j]
-        out[:, o["ranges"]] = self._sensor.read(poses)
-        out[:, -1] = min(self._steps / self.max_cycles, 1.0)
-        obs = out.astype(np.float32)
-        if self._truth.observation_noise_std > 0.0:
-            noisy = self._noisy_entries
-            obs[:, noisy] += self._truth.observation_noise_std * self._noise_rng.standard_normal((3, noisy.size))
-        np.minimum(np.maximum(obs, self._obs_space.low, out=obs), self._obs_space.high, out=obs)  # = np.clip
+    @staticmethod
+    def _split(obs: np.ndarray) -> dict:
         return {"robot_0": obs[0], "robot_1": obs[1], "robot_2": obs[2]}
 
-    def _init_observation_buffers(self) -> None:
-        """Index arrays and scratch buffers for ``_observations`` (built once per env)."""
-        L, K = self.observation_layout, self.obs_params.n_shape_points
-        self._pts_buf = np.empty((K + 6, 2))
-        self._is_point = np.ones((1, K + 6, 1))
-        self._is_point[0, K + 4:] = 0.0
-        shape = L["object_shape"]
-        self._obs_index = {
-            "shape_x": np.arange(shape.start, shape.stop, 2),
-            "shape_y": np.arange(shape.start + 1, shape.stop, 2),
-            "goal": L["goal_from_object"].start,
-            "others": L["other_robots"].start,
-            "ranges": L["ranges"],
-        }
-        self._obs_buf = np.empty((3, L.size))
-        self._obs_buf[:, L["role"]] = np.eye(3)
-        exact = set(range(L.size)[L["role"]]) | set(range(L.size)[L["time_fraction"]])
-        self._noisy_entries = np.array([k for k in range(L.size) if k not in exact])
-        """Observation entries that get observation noise: all but the role one-hot and the time."""
-        self._others = (np.arange(3)[:, None] + np.array([1, 2])) % 3
-        self._rows = np.arange(3)[:, None]
+    # The episode's state lives in the step batch's row (``envs.transport.batch``).
+    @property
+    def _steps(self) -> int:
+        return int(self._batch.steps[self._row])
+
+    @property
+    def _poses(self) -> np.ndarray:
+        return self._batch.poses[self._row]
+
+    @property
+    def _cos_sin(self) -> tuple[np.ndarray, np.ndarray]:
+        return self._batch.cos[self._row], self._batch.sin[self._row]
+
+    @property
+    def _v(self) -> np.ndarray:
+        return self._batch.v[self._row]
+
+    @property
+    def _lateral(self) -> np.ndarray:
+        return self._batch.lateral[self._row]
+
+    @property
+    def _w(self) -> np.ndarray:
+        return self._batch.w[self._row]
+
+    @property
+    def _object_pose(self) -> np.ndarray:
+        return self._batch.obj_pose[self._row]
+
+    @property
+    def _object_vel(self) -> np.ndarray:
+        return self._batch.obj_vel[self._row]
+
+    @property
+    def _goal(self) -> np.ndarray:
+        return self._batch.goal[self._row]
 
     def state(self) -> np.ndarray:
         """Global world-frame state (see ``state_layout``), float32, inside ``state_space``."""
         if self.world is None:
             raise RuntimeError("state() called before reset()")
-        c, s = self._cos_sin
-        robots = np.stack([self._poses[:, 0], self._poses[:, 1], c, s, self._v, self._w], axis=1)
-        obj, objv = self._object_pose, self._object_vel
-        parts = [robots.ravel(), [obj[0], obj[1], math.cos(obj[2]), math.sin(obj[2]), *objv],
-                 self._shape_world.ravel(), self._goal, [min(self._steps / self.max_cycles, 1.0)]]
-        L = self.state_layout
-        return np.clip(np.concatenate(parts).astype(np.float32), L.low, L.high)
+        return self._batch.states(self._rows)[0]
 
     # ------------------------------------------------------------------ privileged view
     def snapshot(self) -> Snapshot:

@@ -152,14 +152,16 @@ def perimeter_points(vertices: np.ndarray, n: int) -> np.ndarray:
 
 
 class RangeSensor:
-    """Vectorised ray casts from the three robots against walls and obstacles (not the object or
-    the other robots). Precomputes the obstacle geometry once per scenario."""
+    """The range sensor's geometry of one scenario: the arena and the obstacles as circles and
+    segments (walls and obstacles only, not the object or the other robots). The ray casts
+    themselves run over a whole batch of worlds (``envs.transport.batch.StepBatch._ranges``).
 
-    def __init__(self, scenario: Scenario, robot_radius: float, p: ObservationParams):
+    Attributes: ``width``, ``height`` [m]; ``centers`` (C, 2) and ``radii`` (C,) [m] of the
+    circle obstacles; ``seg_a`` (S, 2) start points and ``seg_d`` (S, 2) start-to-end vectors
+    [m] of the polygon obstacles' edges."""
+
+    def __init__(self, scenario: Scenario):
         self.width, self.height = scenario.arena
-        self.radius = robot_radius
-        self.range = p.ray_range
-        self.offsets = 2.0 * np.pi * np.arange(p.n_rays) / p.n_rays
         circles = [o for o in scenario.obstacles if isinstance(o, CircleObstacle)]
         self.centers = np.array([c.center for c in circles], dtype=float).reshape(-1, 2)
         self.radii = np.array([c.radius for c in circles], dtype=float)
@@ -171,35 +173,3 @@ class RangeSensor:
                 ends.append(np.roll(v, -1, axis=0))
         self.seg_a = np.concatenate(starts) if starts else np.zeros((0, 2))
         self.seg_d = (np.concatenate(ends) if ends else np.zeros((0, 2))) - self.seg_a
-
-    def read(self, poses: np.ndarray) -> np.ndarray:
-        """Free range (3, n_rays) [m] from each robot's body edge, clipped to [0, ray_range]."""
-        ang = poses[:, 2:3] + self.offsets  # (3, n)
-        dx, dy = np.cos(ang), np.sin(ang)
-        x, y = poses[:, 0:1], poses[:, 1:2]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            # Walls (robots are inside the arena, so both numerators are >= 0; 0/0 -> nan is
-            # ignored by fmin, x/0 -> inf is "no hit").
-            t = np.fmin(np.where(dx > 0, self.width - x, x) / np.abs(dx),
-                        np.where(dy > 0, self.height - y, y) / np.abs(dy))
-            if len(self.radii):
-                # |p + t d - c| = rho: t = -b - sqrt(b^2 - cc), b = d.(p - c), cc = |p - c|^2 - rho^2
-                px = x - self.centers[:, 0:1].T  # (3, C)
-                py = y - self.centers[:, 1:2].T
-                b = dx[..., None] * px[:, None, :] + dy[..., None] * py[:, None, :]  # (3, n, C)
-                cc = (px * px + py * py - self.radii**2)[:, None, :]
-                tc = -b - np.sqrt(b * b - cc)  # nan where the ray's line misses the disc
-                tc = np.where(cc <= 0, 0.0, np.where(tc >= 0, tc, np.inf))
-                t = np.fmin(t, tc.min(axis=-1))
-            if len(self.seg_a):
-                # p + t d = a + u e with 0 <= u <= 1 and t >= 0 (Cramer's rule).
-                ax = (self.seg_a[:, 0] - x)[:, None, :]  # (3, 1, S)
-                ay = (self.seg_a[:, 1] - y)[:, None, :]
-                ddx, ddy = dx[..., None], dy[..., None]
-                den = ddx * self.seg_d[:, 1] - ddy * self.seg_d[:, 0]  # (3, n, S)
-                ts = (ax * self.seg_d[:, 1] - ay * self.seg_d[:, 0]) / den
-                us = (ax * ddy - ay * ddx) / den
-                ts = np.where((ts >= 0) & (us >= 0) & (us <= 1), ts, np.inf)
-                t = np.fmin(t, ts.min(axis=-1))
-        t -= self.radius
-        return np.minimum(np.maximum(t, 0.0, out=t), self.range, out=t)  # = np.clip

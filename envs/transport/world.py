@@ -18,15 +18,11 @@ Top-down, gravity 0. Units are SI throughout: metres, seconds, kilograms, radian
   ``RobotParams.contact_friction``.
 * Obstacles and walls: static circles/polygons and four thick wall boxes outside the arena.
 
-Speed: the substep loop is the hot path (10 substeps per 0.1 s control step). It talks to
-Chipmunk through pymunk's cffi handles (``pymunk._chipmunk.lib`` and the raw pointers
-``Body._body``, ``Constraint._constraint``, ``Space._space``) with plain Python floats, which
-costs about what setting one velocity per robot through pymunk's public API does. Those handles are private pymunk API: they
-are looked up once, guarded, at import (``FAST_PATH_PROBLEM`` says why they are unavailable,
-else is None). Without them ``World(fast=True)`` runs the public-API path, which gives the same
-numbers about 2x slower, and ``World.fast`` is False. ``fast=False`` uses only the public API,
-in the substep loop and in ``robot_state``; a test checks the two paths give bitwise-identical
-trajectories.
+Speed: the substep loop is the hot path (10 substeps per 0.1 s control step). It is
+``envs.transport.kernel``'s: compiled by numba where numba is installed, else the same source
+run by Python on pymunk's cffi handles, or on pymunk's public API (``World(kernel=...)``; all
+bitwise identical, which tests check). Every world is a row of a ``kernel.PhysicsBatch``: a
+world built alone is a batch of one, and the vector env steps all its worlds with one call.
 """
 
 from __future__ import annotations
@@ -39,6 +35,7 @@ import pymunk
 import shapely
 from shapely.geometry import Polygon
 
+from . import kernel as kernels
 from .decomposition import convex_pieces
 from .params import GRAVITY, RobotParams
 from .scenario import CircleObstacle, Scenario
@@ -122,196 +119,6 @@ def support_radius(vertices: np.ndarray, samples_per_axis: int = 200) -> float:
     return float(np.hypot(gx[inside] - c[0], gy[inside] - c[1]).mean())
 
 
-def _substeps(space, handles, accessors, items, servo, motor, friction, substeps: int, dt: float) -> None:
-    """The substep loop, ``substeps`` times: for each robot the wheel torques (the command in
-    torque mode, the firmware servo in velocity mode) pass through the DC-motor curve and are
-    applied as the body force and torque of Eq. 3; the traction groove turns to the heading the
-    robot will have after Chipmunk's position update; the object's ground-friction limits are set
-    on the limit surface (``friction``); then one Chipmunk step solves contacts, traction and
-    friction together.
-
-    ``accessors`` are (get_angle, get_velocity, get_angular_velocity, set_force, set_torque,
-    set_angle, get_impulse, set_max_force, step): Chipmunk's cffi functions on raw pointers (the
-    fast path) or pymunk's public API on Body/Constraint/Space objects (the reference path); the
-    arithmetic is the same, so both give bitwise-identical results (tested). ``handles`` is
-    (robots, traction rails, (object, pivot, gear)) in that path's form.
-
-    Torque mode (``servo`` None): ``items`` rows are (robot, tau_1, tau_2), the commanded wheel
-    torques [N m]. Velocity mode: rows are (robot, v_d, w_d) and ``servo`` is
-    (kp_v, kp_w, ki_v, ki_w, weight, integrals), where ``integrals`` is the per-robot
-    [int e_v, int e_w] list carried across control steps (updated in place).
-    ``motor`` is (1/r, b/r, tau_max, 1/no_load_speed, viscous, scale).
-
-    ``friction`` is (f_max, m_max, 1/mass, 1/moment, budget, touches) of the object, ``budget``
-    the joints' current [force, torque] limits and whether it slid in the last substep (updated
-    in place), ``touches`` the robots' contact counts with it, or None when f_max is 0. The
-    limits follow the ellipsoidal limit surface (F / f_max)^2 + (M / m_max)^2 <= 1
-    (docs/method.md#ground-friction): from the last substep's speed |v|, yaw rate |omega| and
-    friction impulses (j_F, j_M), the frictionless twist s = |v| + j_F / m, r = |omega| + j_M / I.
-    If stopping it within one substep needs a wrench inside the ellipse, the object sticks (both
-    limits at their maxima). Else it slides, and the limits are the return mapping onto the
-    ellipse: the impulses Lambda with post-friction twist (s, r) - M^-1 Lambda along the
-    ellipse's normal at Lambda (maximum dissipation), found by Newton's method on the one
-    multiplier (monotone from below, a few iterations).
-    """
-    get_angle, get_vel, get_w, set_force, set_torque, set_angle, get_impulse, set_max_force, step = accessors
-    robots, rails, (obj, pivot, gear) = handles
-    cos, sin, sqrt = math.cos, math.sin, math.sqrt
-    if friction is not None:
-        f_max, m_max, inv_m, inv_i, budget, touches = friction
-        # Impulse coordinates scaled by the ellipse's axes: u = Lambda_F / (f_max dt), w = Lambda_M / (m_max dt).
-        sf, sm = f_max * dt, m_max * dt
-        alpha, beta = inv_m * sf * sf, inv_i * sm * sm
-        inv_a2, inv_b2 = 1.0 / (alpha * alpha), 1.0 / (beta * beta)
-    rows = [(robots[i], rails[i], i, a0, a1) for i, a0, a1 in items]
-    inv_r, b_r, tau_max, inv_w0, viscous, scale = motor
-    # Wheel speeds s = (v +- b omega) / r (Eq. 2) enter only as x = s tau_max / s0, the torque
-    # the motor's back-EMF takes off the envelope, and the viscous loss c s = x kv.
-    ka, kb, kv = inv_r * tau_max * inv_w0, b_r * tau_max * inv_w0, viscous / (tau_max * inv_w0)
-    if servo is not None:
-        kpv, kpw, kiv, kiw, weight, integrals = servo
-    for n in range(substeps):
-        for h, g, i, a0, a1 in rows:
-            th = get_angle(h)
-            vel = get_vel(h)
-            w = get_w(h)
-            c = cos(th)
-            s = sin(th)
-            v = vel.x * c + vel.y * s
-            x1 = v * ka + w * kb
-            x2 = v * ka - w * kb
-            # DC-motor envelope: tau in [lo, hi] = [-tau_max min(1, 1 + s / s0), tau_max min(1, 1 - s / s0)].
-            if x1 > 0.0:
-                hi1 = tau_max - x1
-                lo1 = -tau_max
-            else:
-                hi1 = tau_max
-                lo1 = -tau_max - x1
-            if x2 > 0.0:
-                hi2 = tau_max - x2
-                lo2 = -tau_max
-            else:
-                hi2 = tau_max
-                lo2 = -tau_max - x2
-            if servo is None:
-                t1 = hi1 if a0 > hi1 else lo1 if a0 < lo1 else a0
-                t2 = hi2 if a1 > hi2 else lo2 if a1 < lo2 else a1
-            else:
-                # PI servo on (v, omega) with set-point weighting (docs/method.md#velocity-servo):
-                # u = kp (weight r - y) + ki int (r - y), tau = A^-1 u, both wheels scaled together
-                # into the motor envelope; no integration while saturated (anti-windup).
-                acc = integrals[i]
-                t1v = kpv * (weight * a0 - v) + kiv * acc[0]
-                t1w = kpw * (weight * a1 - w) + kiw * acc[1]
-                t1 = t1v + t1w
-                t2 = t1v - t1w
-                # The largest k <= 1 that puts k t1 and k t2 inside their envelopes.
-                k = hi1 / t1 if t1 > hi1 else lo1 / t1 if t1 < lo1 else 1.0
-                k2 = hi2 / t2 if t2 > hi2 else lo2 / t2 if t2 < lo2 else 1.0
-                if k2 < k:
-                    k = k2
-                if k < 1.0:
-                    if k < 0.0:  # a wheel driven past its no-load speed: the envelope excludes 0 too
-                        k = 0.0
-                    t1 *= k
-                    t2 *= k
-                else:
-                    acc[0] += (a0 - v) * dt
-                    acc[1] += (a1 - w) * dt
-            t1 = scale * t1 - kv * x1
-            t2 = scale * t2 - kv * x2
-            force = (t1 + t2) * inv_r
-            set_force(h, (force * c, force * s))
-            set_torque(h, (t1 - t2) * b_r)
-            # The groove along the heading Chipmunk's position update (first in its step) will
-            # give the robot, so that it constrains the velocity the solver sees.
-            set_angle(g, th + w * dt)
-        # Skipped after the first substep while no robot touches the object and it stuck in the
-        # last substep: nothing can push it then (a force set on its body from outside acts in
-        # the first substep only, since Chipmunk clears forces after each step), so it sticks
-        # again and the limits stay at their maxima.
-        if friction is not None and (n == 0 or budget[2] or touches[0] or touches[1] or touches[2]):
-            ov = get_vel(obj)
-            slide = sqrt(ov.x * ov.x + ov.y * ov.y) + get_impulse(pivot) * inv_m  # frictionless twist
-            spin = abs(get_w(obj)) + get_impulse(gear) * inv_i
-            S = slide * sf
-            R = spin * sm
-            if S * S * inv_a2 + R * R * inv_b2 <= 1.0:  # sticks: hold with the whole budget
-                fb = f_max
-                mb = m_max
-                budget[2] = False
-            else:  # slides: return mapping onto the ellipse, u = S / (alpha + lam), z = R / (beta + lam)
-                budget[2] = True
-                lam = 0.0
-                for _ in range(50):
-                    p = 1.0 / (alpha + lam)
-                    q = 1.0 / (beta + lam)
-                    u = S * p
-                    z = R * q
-                    excess = u * u + z * z - 1.0
-                    if excess <= 1e-12:
-                        break
-                    lam += 0.5 * excess / (u * u * p + z * z * q)
-                fb = f_max * u
-                mb = m_max * z
-            if fb != budget[0]:
-                set_max_force(pivot, fb)
-                budget[0] = fb
-            if mb != budget[1]:
-                set_max_force(gear, mb)
-                budget[1] = mb
-        step(space, dt)
-
-
-def _private_chipmunk() -> tuple[tuple | None, str | None]:
-    """The fast path's accessors and readers (Chipmunk's cffi functions, which act on the raw
-    ``Body._body`` / ``Constraint._constraint`` / ``Space._space`` pointers), or None and why
-    they are unavailable."""
-    try:
-        from pymunk._chipmunk import lib
-
-        body = pymunk.Body(1.0, 1.0)
-        for owner, handle in ((pymunk.Space(), "_space"), (body, "_body"),
-                              (pymunk.PivotJoint(body, pymunk.Body(body_type=pymunk.Body.STATIC), (0, 0)), "_constraint")):
-            if not hasattr(owner, handle):
-                raise AttributeError(f"{type(owner).__name__} has no {handle!r}")
-        accessors = (lib.cpBodyGetAngle, lib.cpBodyGetVelocity, lib.cpBodyGetAngularVelocity,
-                     lib.cpBodySetForce, lib.cpBodySetTorque, lib.cpBodySetAngle, lib.cpConstraintGetImpulse,
-                     lib.cpConstraintSetMaxForce, lib.cpSpaceStep)
-        readers = (lib.cpBodyGetPosition, lib.cpBodyGetAngle, lib.cpBodyGetVelocity,
-                   lib.cpBodyGetAngularVelocity)
-    except (ImportError, AttributeError) as error:
-        return None, (f"pymunk {pymunk.version} lacks the private Chipmunk handles of the fast "
-                      f"path ({type(error).__name__}: {error}); World uses the public API")
-    return (accessors, readers), None
-
-
-_FAST, FAST_PATH_PROBLEM = _private_chipmunk()
-"""``_FAST``: (substep accessors, ``robot_state`` readers) on raw Chipmunk pointers, or None.
-``FAST_PATH_PROBLEM``: None when the fast path is available, else why not (a sentence)."""
-
-
-def _set_force(body, value):
-    body.force = value
-
-
-def _set_torque(body, value):
-    body.torque = value
-
-
-def _set_angle(body, value):
-    body.angle = value
-
-
-def _set_max_force(constraint, value):
-    constraint.max_force = value
-
-
-_PUBLIC = (lambda body: body.angle, lambda body: body.velocity, lambda body: body.angular_velocity,
-           _set_force, _set_torque, _set_angle,
-           lambda constraint: constraint.impulse, _set_max_force, lambda space, dt: space.step(dt))
-
-
 class World:
     """The physics of one episode. Rebuilt from its ``Scenario`` on every env reset.
 
@@ -319,18 +126,21 @@ class World:
         scenario: a validated scenario.
         robot: robot parameters (all three robots share them).
         physics: time stepping settings.
-        fast: use the cffi fast path in the substep loop and ``robot_state`` (default) when
-            pymunk has its private handles (else the public path, see ``FAST_PATH_PROBLEM``);
-            ``False`` uses only pymunk's public API (same numbers, about 2x slower).
+        kernel: the substep backend of a world built alone (``envs.transport.kernel``:
+            ``"auto"`` (default) the fastest available, or ``"numba"``, ``"python"``,
+            ``"public"``, the last using only pymunk's public API, in ``robot_state`` too; all
+            give the same numbers). Ignored with ``batch``.
         motor_scale: delivered torque per torque the motor model gives [-] (1: nominal motors;
             domain randomization draws it to model the spread of torque constants).
         firmware: the robot parameters the velocity servo's gains are computed from (default
             ``robot``); under domain randomization the nominal ones, since firmware is tuned
             for the robot's nominal mass and inertia, not for the drawn ones.
+        batch: ``(PhysicsBatch, k)``: the world becomes row k of that batch (the vector env's);
+            default a batch of one of its own.
     """
 
-    def __init__(self, scenario: Scenario, robot: RobotParams, physics: PhysicsParams, fast: bool = True,
-                 *, motor_scale: float = 1.0, firmware: RobotParams | None = None):
+    def __init__(self, scenario: Scenario, robot: RobotParams, physics: PhysicsParams, kernel: str = "auto",
+                 *, motor_scale: float = 1.0, firmware: RobotParams | None = None, batch: tuple | None = None):
         if isinstance(motor_scale, bool) or not (isinstance(motor_scale, (int, float)) and math.isfinite(motor_scale)
                                                   and motor_scale > 0):
             raise ValueError(f"motor_scale must be a finite positive number, got {motor_scale!r}")
@@ -345,8 +155,11 @@ class World:
         self._shape_friction = math.sqrt(robot.contact_friction)
         """Every shape's pymunk friction: Chipmunk multiplies the two shapes' coefficients, so
         sqrt(mu) on every shape makes every contact pair's coefficient ``contact_friction``."""
-        self.fast = bool(fast) and _FAST is not None
-        """Whether this world runs the fast path (False when asked not to or unavailable)."""
+        physics_batch, row = (kernels.PhysicsBatch(1, kernel), 0) if batch is None else batch
+        self.kernel = physics_batch.kernel
+        """The substep backend that steps this world (``envs.transport.kernel.KERNELS``)."""
+        self._hazards = np.zeros(2, dtype=np.int64)
+        self._object_touches = np.zeros(3, dtype=np.int64)
         space = pymunk.Space()
         space.gravity = (0.0, 0.0)
         space.iterations = physics.solver_iterations
@@ -358,6 +171,13 @@ class World:
         self._add_robots()
         self._install_contact_handlers()
         self._loop_constants()
+        self._batch, self._row = physics_batch, row
+        physics_batch.bind(row, self)
+        self._servo_integrals = physics_batch.integ[row]
+        self._friction_budget = physics_batch.budget[row]
+        self._object_touches = physics_batch.touches[row]
+        self._hazards = physics_batch.hazards[row]
+        self._rows = np.array([row], dtype=np.int64)
 
     # ------------------------------------------------------------------ building
     def _add_walls(self) -> None:
@@ -429,7 +249,6 @@ class World:
         self.object_local_vertices = local
         self.object_friction_joints = (pivot, gear)
         """The ground-friction constraints (pymunk ``PivotJoint``, ``GearJoint``)."""
-        self._friction_budget = [pivot.max_force, gear.max_force, False]
 
     def _add_robots(self) -> None:
         rp = self.robot
@@ -465,13 +284,15 @@ class World:
             self.traction_grooves.append(groove)
             self.traction_rails.append(rail)
         pivot, gear = self.object_friction_joints
-        if self.fast:
-            self._handles = ([b._body for b in self.robot_bodies], [b._body for b in self.traction_rails],
-                             (self.object_body._body, pivot._constraint, gear._constraint))
+        if self.kernel == "public":
+            self.handles = (self.space, self.robot_bodies, self.traction_rails, (self.object_body, pivot, gear))
         else:
-            self._handles = (self.robot_bodies, self.traction_rails, (self.object_body, pivot, gear))
-        self._robot_ptrs = self._handles[0] if self.fast else None
-        self._servo_integrals = [[0.0, 0.0] for _ in self.robot_bodies]
+            self.handles = (self.space._space, [b._body for b in self.robot_bodies],
+                            [b._body for b in self.traction_rails],
+                            (self.object_body._body, pivot._constraint, gear._constraint))
+        """(space, robots, rails, (object, pivot, gear)) in the kernel's form: raw cffi pointers,
+        or pymunk objects for the public backend."""
+        self._readers = None if self.kernel == "public" else kernels.cffi_readers()
         self._robot_index = {shape: i for i, shape in enumerate(self.robot_shapes)}
 
     def _install_contact_handlers(self) -> None:
@@ -480,20 +301,17 @@ class World:
         the rest of the contact handling)."""
         self.contact_pairs: set = set()
         """(robot or object) x (obstacle or wall) shape pairs in contact now, as (id, id)."""
-        self.collision_count = 0
-        """New robot/object contacts with obstacles or walls since the world was built. Counted
-        per pair of pymunk shapes, so one touch of a concave object (several convex pieces), of
-        a decomposed polygon obstacle, or of two wall boxes at once in a corner counts each pair."""
-        self._object_touches = [0, 0, 0]
 
         def hazard_begin(arbiter, space, data):
             a, b = arbiter.shapes
             self.contact_pairs.add((id(a), id(b)))
-            self.collision_count += 1
+            self._hazards[0] = len(self.contact_pairs)
+            self._hazards[1] += 1
 
         def hazard_separate(arbiter, space, data):
             a, b = arbiter.shapes
             self.contact_pairs.discard((id(a), id(b)))
+            self._hazards[0] = len(self.contact_pairs)
 
         def object_begin(arbiter, space, data):
             for shape in arbiter.shapes:
@@ -511,6 +329,22 @@ class World:
             for hazard in (OBSTACLE, WALL):
                 self.space.on_collision(mover, hazard, begin=hazard_begin, separate=hazard_separate)
         self.space.on_collision(ROBOT, OBJECT, begin=object_begin, separate=object_separate)
+
+    def detach(self) -> None:
+        """Leave the batch row (called when another world takes it): the world's state becomes
+        private copies, so that its contact callbacks (which Chipmunk may still fire, e.g. as
+        the old space is freed) never write into the new world's row; ``step`` then raises."""
+        self._servo_integrals = self._servo_integrals.copy()
+        self._friction_budget = self._friction_budget.copy()
+        self._object_touches = self._object_touches.copy()
+        self._hazards = self._hazards.copy()
+
+    @property
+    def collision_count(self) -> int:
+        """New robot/object contacts with obstacles or walls since the world was built. Counted
+        per pair of pymunk shapes, so one touch of a concave object (several convex pieces), of
+        a decomposed polygon obstacle, or of two wall boxes at once in a corner counts each pair."""
+        return int(self._hazards[1])
 
     @property
     def robot_object_contact(self) -> list[bool]:
@@ -541,44 +375,41 @@ class World:
         in the direction it turns), less the viscous loss ``viscous_friction`` s, times
         ``motor_scale`` before the loss.
         """
-        items = [(i, a0, a1) for i, (a0, a1) in enumerate(np.asarray(command, dtype=float).tolist())]
-        accessors = _FAST[0] if self.fast else _PUBLIC
-        space = self.space._space if self.fast else self.space
-        _substeps(space, self._handles, accessors, items, self._servo if velocity_mode else None, self._motor,
-                  self._friction, self.physics.substeps, self.physics.substep_dt)
+        if self._batch.worlds[self._row] is not self:
+            raise RuntimeError("this world was replaced in its batch (its env was reset): step the new one")
+        command = np.asarray(command, dtype=float)
+        if command.shape != (3, 2):
+            raise ValueError(f"command has shape {command.shape}, expected (3, 2)")
+        self._batch.step(command[None], velocity_mode, self._rows)
 
     def _loop_constants(self) -> None:
-        """The substep loop's per-world constants (``_substeps``' ``servo``, ``motor`` and
-        ``friction``), computed once: they depend only on the parameters the world was built with."""
-        rp, fw = self.robot, self.firmware
-        # Velocity servo: tau = A^-1 u = r [[m/2, I/2b], [m/2, -I/2b]] u, with the firmware's robot.
-        kp = self.physics.velocity_servo_gain
-        ki = kp / self.physics.velocity_servo_integral_time
-        hv, hw = 0.5 * fw.wheel_radius * fw.mass, 0.5 * fw.wheel_radius * fw.inertia / fw.half_axle
-        self._servo = (hv * kp, hw * kp, hv * ki, hw * ki, self.physics.velocity_servo_setpoint_weight,
-                       self._servo_integrals)
-        self._motor = (1.0 / rp.wheel_radius, rp.half_axle / rp.wheel_radius, rp.tau_max, 1.0 / rp.no_load_speed,
-                       rp.viscous_friction, self.motor_scale)
-        f_max, m_max = self.object_friction_limits
+        """The substep kernel's constants row (``kernel.world_constants``), computed once: it
+        depends only on the parameters the world was built with."""
         body = self.object_body
-        self._friction = (f_max, m_max, 1.0 / body.mass, 1.0 / body.moment, self._friction_budget,
-                          self._object_touches) if f_max > 0 else None
+        self.constants = kernels.world_constants(self.robot, self.firmware, self.physics, self.motor_scale,
+                                                 self.object_friction_limits, body.mass, body.moment)
+        self.constants_list = self.constants.tolist()
 
     # ------------------------------------------------------------------ reading
     def robot_state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Robot poses (3, 3) [x, y, theta], world velocities (3, 2) [m/s] and yaw rates (3,)
         [rad/s]. theta is the body angle, not wrapped."""
-        if self.fast:
-            get_pos, get_angle, get_vel, get_w = _FAST[1]
-            rows = []
-            for p in self._robot_ptrs:
+        data = np.empty((4, 6))
+        self.read_state(data)
+        return data[:3, :3], data[:3, 3:5], data[:3, 5]
+
+    def read_state(self, out: np.ndarray) -> None:
+        """Write the state into ``out`` (4, 6): rows robots 0-2 and the object, columns x [m],
+        y [m], angle [rad] (not wrapped), vx, vy [m/s], omega [rad/s] (the kernel's ``out`` rows)."""
+        if self._readers is not None:
+            get_pos, get_angle, get_vel, get_w = self._readers
+            _, robots, _, (obj, _, _) = self.handles
+            for j, p in enumerate((*robots, obj)):
                 pos, vel = get_pos(p), get_vel(p)
-                rows.append((pos.x, pos.y, get_angle(p), vel.x, vel.y, get_w(p)))
+                out[j] = pos.x, pos.y, get_angle(p), vel.x, vel.y, get_w(p)
         else:
-            rows = [(b.position.x, b.position.y, b.angle, b.velocity.x, b.velocity.y, b.angular_velocity)
-                    for b in self.robot_bodies]
-        data = np.array(rows)
-        return data[:, :3], data[:, 3:5], data[:, 5]
+            for j, b in enumerate((*self.robot_bodies, self.object_body)):
+                out[j] = b.position.x, b.position.y, b.angle, b.velocity.x, b.velocity.y, b.angular_velocity
 
     def object_state(self) -> tuple[np.ndarray, np.ndarray]:
         """Object pose (3,) [x, y, phi] of its centroid (phi: rotation since the start [rad])
