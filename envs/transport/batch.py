@@ -172,14 +172,6 @@ class StepBatch:
                  "contacts": contacts, "collisions": self.physics.hazards[:, 1].copy()}
         return self.observations(), total, success, truncated, infos
 
-    def reset_infos(self) -> dict:
-        """The infos of a just-reset episode, for every row: not a success, reward terms zero,
-        the contact count of the start, no collisions."""
-        zero = np.zeros(self.n)
-        return {"is_success": np.zeros(self.n, dtype=bool), "reward_progress": zero, "reward_success": zero.copy(),
-                "reward_contact": zero.copy(), "reward_effort": zero.copy(), "reward_total": zero.copy(),
-                "contacts": self.physics.hazards[:, 0].copy(), "collisions": np.zeros(self.n, dtype=np.int64)}
-
     # ------------------------------------------------------------------ reading
     def _derive(self, rows: np.ndarray) -> None:
         """The rows' poses, speeds and boundary points from the kernel's state (``physics.out``)."""

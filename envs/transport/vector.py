@@ -17,7 +17,10 @@ import numpy as np
 from gymnasium import spaces
 
 from .batch import StepBatch
-from .env import TransportEnv
+from .env import REWARD_INFO_KEYS, TransportEnv
+
+INFO_KEYS = ("is_success", *REWARD_INFO_KEYS, "contacts", "collisions")
+"""The per-agent info keys of a step (the single env's)."""
 
 SEED_LIMIT = 2**63
 """Seeds are non-negative integers below this (``reset(seed=...)``)."""
@@ -100,6 +103,8 @@ class TransportVectorEnv:
         self._action_spaces = {a: spaces.Box(-1.0, 1.0, (n, 2), dtype=np.float32) for a in self.possible_agents}
         self.state_space = spaces.Box(np.tile(first.state_space.low, (n, 1)), np.tile(first.state_space.high, (n, 1)),
                                       dtype=np.float32)
+        self._info_dtypes = {key: bool if key == "is_success" else np.int64 if key in ("contacts", "collisions")
+                             else np.float64 for key in INFO_KEYS}
         self._needs_reset = True
 
     # ------------------------------------------------------------------ spaces
@@ -146,12 +151,10 @@ class TransportVectorEnv:
     def reset(self, seed: int | Sequence | None = None, options: dict | None = None):
         """Reset every world (see the class docstring for the seeds)."""
         seeds = self._seeds(seed)
-        for env, s in zip(self._envs, seeds):
-            env.reset(seed=s, options=options)
+        obs, infos = self._reset_worlds(range(self.num_envs), seeds, options)
         self._needs_reset = False
         self.agents = list(self.possible_agents)
-        obs = self.batch.observations()
-        return self._split(obs), self._infos_at_reset(range(self.num_envs))
+        return self._split(obs), infos
 
     def step(self, actions):
         """Advance every world one control step (see the class docstring)."""
@@ -174,11 +177,9 @@ class TransportVectorEnv:
                 infos["final_obs"][a][ended] = obs[ended, i]
                 for key, value in info.items():
                     infos["final_info"][a][key][ended] = value[ended]
-            for k in ended.tolist():
-                self._envs[k].reset()  # no seed: the world's next episode continues its own generator
-            fresh = self.batch.observations(ended)
-            obs[ended] = fresh
-            reset_info = self._infos_at_reset(ended)
+            # No seed: each world's next episode continues its own generator.
+            fresh, reset_info = self._reset_worlds(ended.tolist(), [None] * ended.size, None)
+            obs[ended] = fresh[ended]
             for a in self.possible_agents:
                 for key, value in reset_info[a].items():
                     infos[a][key][ended] = value[ended]
@@ -186,11 +187,20 @@ class TransportVectorEnv:
         per_agent = lambda x: {a: x.copy() if i else x for i, a in enumerate(self.possible_agents)}
         return split, per_agent(rewards), per_agent(terminated), per_agent(truncated), infos
 
-    def _infos_at_reset(self, rows) -> dict:
-        """The single env's reset infos of the given worlds, as (num_envs,) arrays per key
-        (other rows zero)."""
-        info = self.batch.reset_infos()
-        return {a: {key: value.copy() for key, value in info.items()} for a in self.possible_agents}
+    def _reset_worlds(self, worlds, seeds, options) -> tuple[np.ndarray, dict]:
+        """Reset the given worlds (each through its single env's ``reset``, which draws its
+        scenario and its first observation noise). Returns (num_envs, 3, D) observations and
+        {agent: {key: (num_envs,) array}} infos, filled in the reset worlds' rows (zero elsewhere)."""
+        obs = np.zeros((self.num_envs, len(self.possible_agents), self.observation_layout.size), dtype=np.float32)
+        infos = {a: {key: np.zeros(self.num_envs, dtype=self._info_dtypes[key]) for key in self._info_dtypes}
+                 for a in self.possible_agents}
+        for k, s in zip(worlds, seeds):
+            o, inf = self._envs[k].reset(seed=s, options=options)
+            for i, a in enumerate(self.possible_agents):
+                obs[k, i] = o[a]
+                for key, value in inf[a].items():
+                    infos[a][key][k] = value
+        return obs, infos
 
     def _split(self, obs: np.ndarray) -> dict:
         return {a: obs[:, i] for i, a in enumerate(self.possible_agents)}
