@@ -13,7 +13,7 @@ from controllers.expert import ExpertPolicy
 from envs import transport_v1
 from envs.transport import kernel as kernels
 from envs.transport.batch import StepBatch
-from envs.transport.rays import numba_ranges
+from envs.transport.compiled import compiled
 from envs.transport.world import World
 
 def _world_trajectory(scenario, robot, physics, kernel: str, velocity_mode: bool, steps: int = 200, seed: int = 0):
@@ -149,7 +149,7 @@ def test_compiled_rays_equal_numpy_rays():
         rows = np.arange(worlds)
         expected = batch._ranges_numpy(rows, poses)
         got = np.empty_like(expected)
-        numba_ranges()(poses, rows, batch.arena, batch.circle_c, batch.circle_r, batch.n_circles, batch.seg_a,
+        compiled()[2](poses, rows, batch.arena, batch.circle_c, batch.circle_r, batch.n_circles, batch.seg_a,
                        batch.seg_d, batch.n_segments, batch.ray_offsets, batch.radius, batch.obs_params.ray_range, got)
         assert np.array_equal(got, expected)
         assert 0 < (expected == 0).sum() and (expected < batch.obs_params.ray_range).mean() > 0.1

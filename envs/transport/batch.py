@@ -22,7 +22,7 @@ import numpy as np
 
 from .kernel import PhysicsBatch
 from .observation import perimeter_points
-from .rays import numba_ranges
+from .compiled import compiled
 
 FAR = 1e9
 """Where padding obstacles of the batched range sensor lie [m]: far outside any arena, so no
@@ -97,9 +97,15 @@ class StepBatch:
         exact = set(range(D)[L["role"]]) | set(range(D)[L["time_fraction"]])
         self.noisy_entries = np.array([i for i in range(D) if i not in exact])
         """Observation entries that get observation noise: all but the role one-hot and the time."""
+        self._layout_starts = np.array([shape.start, L["goal_from_object"].start, L["other_robots"].start,
+                                        L["role"].start, L["ranges"].start, L["time_fraction"].start], dtype=np.int64)
+        if L["own_velocity"].start != 0 or L["object_shape"].start != 9:
+            raise RuntimeError("compiled.observe writes entries 0-8 in the layout of observation.agent_layout")
+        self._compiled = compiled() if self.physics.kernel == "numba" else None
+        """numba's (derive, observe, ranges) where the numba kernel runs, else None (NumPy)."""
         self._others = (np.arange(3)[:, None] + np.array([1, 2])) % 3
         self._rows3 = np.arange(3)[:, None]
-        self._all = np.arange(n)
+        self._all = np.arange(n, dtype=np.int64)
 
     def begin(self, k: int, env) -> None:
         """Row k's env has built a new episode (its ``world``, ``scenario``, ``_truth``,
@@ -113,7 +119,7 @@ class StepBatch:
         self.observation_noise[k] = env._truth.observation_noise_std
         self.noise_rngs[k] = env._noise_rng
         self._set_obstacles(k, env._sensor)
-        rows = np.array([k])
+        rows = np.array([k], dtype=np.int64)
         self._derive(rows)
         self.distance[k] = self._distances(rows)[0]
 
@@ -175,6 +181,10 @@ class StepBatch:
     # ------------------------------------------------------------------ reading
     def _derive(self, rows: np.ndarray) -> None:
         """The rows' poses, speeds and boundary points from the kernel's state (``physics.out``)."""
+        if self._compiled is not None:
+            self._compiled[0](self.physics.out, rows, self.shape_local, self.poses, self.cos, self.sin, self.v,
+                              self.lateral, self.w, self.obj_pose, self.obj_vel, self.shape_world)
+            return
         out = self.physics.out[rows]
         poses = out[:, :3, :3]
         c, s = np.cos(poses[..., 2]), np.sin(poses[..., 2])
@@ -199,7 +209,32 @@ class StepBatch:
     def observations(self, rows: np.ndarray | None = None) -> np.ndarray:
         """(len(rows), 3, D) float32 observations of ``rows`` (default all), with each world's
         observation noise, clipped to the Box (see ``TransportEnv``'s table)."""
-        rows = self._all if rows is None else np.asarray(rows)
+        rows = self._all if rows is None else np.asarray(rows, dtype=np.int64)
+        if self._compiled is not None:
+            _, observe, ray_casts = self._compiled
+            m = len(rows)
+            poses = self.poses[rows]
+            ranges = np.empty((m, 3, len(self.ray_offsets)))
+            ray_casts(poses, rows, self.arena, self.circle_c, self.circle_r, self.n_circles, self.seg_a, self.seg_d,
+                      self.n_segments, self.ray_offsets, self.radius, self.obs_params.ray_range, ranges)
+            out = np.empty((m, 3, self._D))
+            observe(rows, self.poses, self.cos, self.sin, self.v, self.w, self.obj_pose, self.obj_vel, self.shape_world,
+                    self.goal, self.steps, self.max_cycles, self._layout_starts, ranges, out)
+        else:
+            out = self._observations_numpy(rows)
+        obs = out.astype(np.float32)
+        noise = self.observation_noise[rows]
+        if (noise > 0.0).any():
+            noisy = self.noisy_entries
+            for i, k in enumerate(rows.tolist()):
+                if noise[i] > 0.0:
+                    obs[i][:, noisy] += noise[i] * self.noise_rngs[k].standard_normal((3, noisy.size))
+        np.minimum(np.maximum(obs, self.obs_low, out=obs), self.obs_high, out=obs)  # = np.clip
+        return obs
+
+    def _observations_numpy(self, rows: np.ndarray) -> np.ndarray:
+        """(len(rows), 3, D) float64 observations before noise and clipping (the NumPy form;
+        ``compiled.observe`` is the compiled one)."""
         m, K, o = len(rows), self._K, self._index
         poses, c, s = self.poses[rows], self.cos[rows], self.sin[rows]
         obj, objv = self.obj_pose[rows], self.obj_vel[rows]
@@ -243,24 +278,9 @@ class StepBatch:
         out[..., base + 3:base + 12:6] = np.sin(dth)
         out[..., base + 4:base + 12:6] = v[:, j]
         out[..., base + 5:base + 12:6] = w[:, j]
-        if self.physics.kernel == "numba":
-            ranges = np.empty((m, 3, len(self.ray_offsets)))
-            numba_ranges()(poses, rows.astype(np.int64), self.arena, self.circle_c, self.circle_r, self.n_circles,
-                           self.seg_a, self.seg_d, self.n_segments, self.ray_offsets, self.radius,
-                           self.obs_params.ray_range, ranges)
-        else:
-            ranges = self._ranges_numpy(rows, poses)
-        out[..., o["ranges"]] = ranges
+        out[..., o["ranges"]] = self._ranges_numpy(rows, poses)
         out[..., -1] = np.minimum(self.steps[rows] / self.max_cycles, 1.0)[:, None]
-        obs = out.astype(np.float32)
-        noise = self.observation_noise[rows]
-        if (noise > 0.0).any():
-            noisy = self.noisy_entries
-            for i, k in enumerate(rows.tolist()):
-                if noise[i] > 0.0:
-                    obs[i][:, noisy] += noise[i] * self.noise_rngs[k].standard_normal((3, noisy.size))
-        np.minimum(np.maximum(obs, self.obs_low, out=obs), self.obs_high, out=obs)  # = np.clip
-        return obs
+        return out
 
     def _ranges_numpy(self, rows: np.ndarray, poses: np.ndarray) -> np.ndarray:
         """Free range (m, 3, n_rays) [m] from each robot's body edge to the nearest wall or
