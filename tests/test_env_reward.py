@@ -111,6 +111,13 @@ def test_snapshot_is_read_only_world_state():
     for field in dataclasses.fields(snap):
         value = getattr(snap, field.name)
         assert "pymunk" not in type(value).__module__
+    # Its arrays are copies: the next steps (which rewrite the env's step arrays) leave it as it was.
+    kept = {f.name: np.array(getattr(snap, f.name)) for f in dataclasses.fields(snap)
+            if isinstance(getattr(snap, f.name), np.ndarray)}
+    for _ in range(5):
+        env.step({a: np.array([1.0, -0.3]) for a in env.agents})
+    assert all(np.array_equal(getattr(snap, name), value) for name, value in kept.items())
+    assert not np.array_equal(env.snapshot().robot_poses, snap.robot_poses)
 
 
 def test_infos_are_flat_numbers_with_the_same_keys_at_reset_and_step():

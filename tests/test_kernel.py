@@ -106,7 +106,7 @@ def test_public_backend_touches_no_private_handle(monkeypatch):
 
 def test_kernel_selection_and_errors(monkeypatch):
     monkeypatch.delenv("TRANSPORT_KERNEL", raising=False)
-    assert kernels.resolve_kernel() == "numba"
+    assert kernels.resolve_kernel() == "numba" and all(kernels.available(k) for k in kernels.KERNELS)
     monkeypatch.setenv("TRANSPORT_KERNEL", "python")
     assert kernels.resolve_kernel() == "python"
     assert kernels.resolve_kernel("public") == "public"  # an explicit choice wins
@@ -116,7 +116,7 @@ def test_kernel_selection_and_errors(monkeypatch):
     monkeypatch.setattr(kernels, "_BACKENDS", {"public": kernels._BACKENDS["public"]})
     monkeypatch.setattr(kernels, "KERNEL_PROBLEMS", {"numba": "numba is not installed", "python": "no handles"})
     monkeypatch.delenv("TRANSPORT_KERNEL")
-    assert kernels.resolve_kernel() == "public"  # the fastest that is left
+    assert kernels.resolve_kernel() == "public" and not kernels.available("numba")  # the fastest that is left
     with pytest.raises(RuntimeError, match="numba is not installed"):
         kernels.resolve_kernel("numba")
 

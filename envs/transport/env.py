@@ -215,6 +215,13 @@ class TransportEnv(ParallelEnv, EzPickle):
     episode's noise generator (the per-step actuation and observation noise): so the values of
     later unseeded episodes do not depend on how long earlier ones ran.
 
+    ## Batched form
+    ``transport_v1.vector_env(n, **kwargs)`` (``envs.transport.vector.TransportVectorEnv``)
+    steps ``n`` of these worlds in one process. This env is its batch of one: both run the same
+    step code (``envs.transport.batch.StepBatch``, the substep kernel of
+    ``envs.transport.kernel``), so world k of a vector env equals this env reset with seed + k,
+    bit for bit.
+
     ## Version History
     * v0: initial release.
     * v0 (infos flattened): ``infos[a]["reward_terms"]`` (a nested dict) became the flat
@@ -228,6 +235,11 @@ class TransportEnv(ParallelEnv, EzPickle):
       raises on the turn a bad action is given; and the optional ``randomization`` argument
       (``Snapshot.randomization``). Dynamics changed, so results are not comparable with v0's,
       and ``envs.transport_v0`` now raises ImportError naming v1.
+    * v1 (batched simulation): the step runs through the compiled substep kernel and the
+      batched step code, and ``vector_env`` exists. Trajectories, observations and episode ends
+      are unchanged bit for bit; the progress reward's goal distance now comes from NumPy's
+      hypot instead of Python's, which can differ in the last bit (1e-16 m), so the version
+      number was kept.
     """
 
     metadata = {

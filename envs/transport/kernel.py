@@ -467,11 +467,6 @@ def resolve_kernel(kernel: str = "auto") -> str:
     return kernel
 
 
-def python_substeps(kernel: str):
-    """The ``world_substeps`` of the ``python`` or ``public`` backend."""
-    return _BACKENDS[kernel]
-
-
 class PhysicsBatch:
     """The kernel's arrays for ``n`` worlds (one pymunk Space each), stepped together.
 

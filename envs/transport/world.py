@@ -232,7 +232,7 @@ class World:
             self.object_shapes.append(shape)
         # Ground friction (docs/method.md#ground-friction): a velocity-level pivot at the centroid
         # (translation) and a gear (rotation) to the ground, max_bias 0, whose force and torque
-        # limits share one limit surface; ``_substeps`` sets them every substep.
+        # limits share one limit surface; the substep kernel (``kernel.make_world_substeps``) sets them every substep.
         friction_force = sc.object_friction * sc.object_mass * GRAVITY
         self.object_support_radius = support_radius(local)
         self.object_friction_limits = (friction_force, friction_force * self.object_support_radius)
@@ -266,7 +266,7 @@ class World:
             shape.collision_type = ROBOT
             shape.friction = self._shape_friction
             # Traction (Eq. 1): the axle centre pinned in a groove of a motionless kinematic body
-            # that ``_substeps`` turns to the robot's heading, so the solver cancels the lateral
+            # that the substep kernel turns to the robot's heading, so the solver cancels the lateral
             # velocity together with the contacts, up to traction m g. The groove runs through
             # the arena's centre and is long enough that the pin never reaches its ends; where
             # the line lies does not matter (max_bias 0: no position correction), only its
