@@ -9,6 +9,23 @@ from gymnasium import spaces
 
 from .tasks import make_parallel
 
+TRACK_MEAN_KEYS = ("tracking_error_m", "heading_error_rad")
+"""The ``track`` infos that the team's info holds as the three robots' means."""
+
+
+def joint_spaces(agent_space: spaces.Box, n_agents: int) -> tuple[spaces.Box, spaces.Box]:
+    """The team's observation Box (``n_agents`` copies of ``agent_space`` end to end) and
+    action Box (``Box(-1, 1, (2 n_agents,))``)."""
+    observation = spaces.Box(np.tile(agent_space.low, n_agents), np.tile(agent_space.high, n_agents), dtype=np.float32)
+    return observation, spaces.Box(-1.0, 1.0, (2 * n_agents,), dtype=np.float32)
+
+
+def team_mean(values):
+    """The mean over the agents of per-agent ``values`` (a list, one entry per agent, of numbers
+    or of equal-shape arrays): the team reward and the tracking means. One numpy reduction over
+    the last axis, so a single env and a batch of worlds get the same bits."""
+    return np.mean(np.stack(values, axis=-1), axis=-1)
+
 
 class CentralTransportEnv(gymnasium.Env):
     """The team as one agent.
@@ -51,10 +68,8 @@ class CentralTransportEnv(gymnasium.Env):
         self.parallel = make_parallel(task, **kwargs)
         self.agents = tuple(self.parallel.possible_agents)
         self.render_mode = self.parallel.render_mode
-        space = self.parallel.observation_space(self.agents[0])
-        n = len(self.agents)
-        self.observation_space = spaces.Box(np.tile(space.low, n), np.tile(space.high, n), dtype=np.float32)
-        self.action_space = spaces.Box(-1.0, 1.0, (2 * n,), dtype=np.float32)
+        self.observation_space, self.action_space = joint_spaces(self.parallel.observation_space(self.agents[0]),
+                                                                 len(self.agents))
 
     def _joint(self, obs: dict) -> np.ndarray:
         return np.concatenate([obs[a] for a in self.agents])
@@ -63,8 +78,8 @@ class CentralTransportEnv(gymnasium.Env):
         """robot_0's info; for ``track`` with the team's mean tracking errors (at reset too)."""
         info = dict(infos[self.agents[0]])
         if self.task == "track":
-            for key in ("tracking_error_m", "heading_error_rad"):
-                info[key] = float(np.mean([infos[x][key] for x in self.agents]))
+            for key in TRACK_MEAN_KEYS:
+                info[key] = float(team_mean([infos[x][key] for x in self.agents]))
         return info
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
@@ -79,7 +94,7 @@ class CentralTransportEnv(gymnasium.Env):
         a = a.reshape(len(self.agents), 2)
         obs, rewards, terms, truncs, infos = self.parallel.step({name: a[i] for i, name in enumerate(self.agents)})
         first = self.agents[0]
-        return (self._joint(obs), float(np.mean([rewards[x] for x in self.agents])), bool(terms[first]),
+        return (self._joint(obs), float(team_mean([rewards[x] for x in self.agents])), bool(terms[first]),
                 bool(truncs[first]), self._info(infos))
 
     def render(self):

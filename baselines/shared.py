@@ -27,6 +27,15 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnv
 from .tasks import make_parallel
 
 
+def game_seeds(seed: int | None, n_games: int, n_agents: int) -> list[int]:
+    """The per-row seeds of a parameter-shared VecEnv (rows ``n_agents g + i``): every row of
+    game g carries ``seed + g``; a None seed is drawn from numpy's global generator, as SB3's
+    ``VecEnv.seed`` does."""
+    if seed is None:
+        seed = int(np.random.randint(0, 2**31 - 1))
+    return [seed + g for g in range(n_games) for _ in range(n_agents)]
+
+
 class SharedVecEnv(VecEnv):
     """``n_games`` copies of ``make_parallel(task, **kwargs)`` as one SB3 VecEnv (see the module
     docstring). ``make_env`` (no arguments, returns a ParallelEnv) replaces the task factory."""
@@ -67,9 +76,7 @@ class SharedVecEnv(VecEnv):
 
     def seed(self, seed: int | None = None):
         """Game g's next reset uses ``seed + g`` (every row of a game carries the same seed)."""
-        if seed is None:
-            seed = int(np.random.randint(0, 2**31 - 1))
-        self._seeds = [seed + g for g in range(len(self.games)) for _ in self.agents]
+        self._seeds = game_seeds(seed, len(self.games), self.n_agents)
         return self._seeds
 
     def step_async(self, actions: np.ndarray) -> None:

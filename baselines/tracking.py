@@ -45,12 +45,26 @@ class TrackingWeights:
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
                 raise ValueError(f"TrackingWeights.{field.name} must be finite and >= 0, got {value!r}")
 
+    def penalized(self, reward, position, heading):
+        """The ``track`` reward: ``reward`` (the team reward) minus ``position`` x the position
+        error [m] minus ``heading`` x the heading error [rad]; scalars or arrays alike (the
+        same float operations in the same order, so one world and a batch agree bit for bit)."""
+        return reward - self.position * position - self.heading * heading
+
 
 def reference_bounds(p) -> np.ndarray:
     """(6,) float32 bounds of ``REFERENCE_FIELDS`` for ``ObservationParams`` ``p``: ±position_bound
     for the position, ±1 for cos/sin, ±velocity_bound and ±angular_velocity_bound for v_w, omega_w."""
     return np.array([p.position_bound, p.position_bound, 1.0, 1.0, p.velocity_bound, p.angular_velocity_bound],
                     dtype=np.float32)
+
+
+def tracking_space(layout, bounds: np.ndarray) -> spaces.Box:
+    """The ``track`` task's per-agent observation Box: the base env's ``ObservationLayout``
+    bounds, then ``±bounds`` (``reference_bounds``) for ``REFERENCE_FIELDS``."""
+    low = np.concatenate([layout.low, -bounds]).astype(np.float32)
+    high = np.concatenate([layout.high, bounds]).astype(np.float32)
+    return spaces.Box(low, high, dtype=np.float32)
 
 
 class ReferenceGenerator:
@@ -85,6 +99,11 @@ class ReferenceGenerator:
     @property
     def phase(self) -> str:
         return self.expert.phase
+
+    @property
+    def phase_index(self) -> int:
+        """The planner's phase as its index in ``controllers.expert.PHASES``."""
+        return PHASES.index(self.expert.phase)
 
     @property
     def replans(self) -> int:
@@ -122,6 +141,15 @@ class ReferenceGenerator:
         (the base env's (3, D) observations in robot order) followed by their ``features``."""
         rows = self.update(snap)
         return np.concatenate([np.asarray(observation, dtype=np.float32), self.features(snap, rows)], axis=1)
+
+    def track(self, snap, observation: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """One step of the ``track`` task for one world (``TrackingParallelEnv`` and the batched
+        ``baselines.vector.TrackingVectorEnv`` both call this): ``observe`` (advancing the state
+        machine), then the robots' ``errors`` to the new rows. Returns the (3, D + 6) float32
+        observations, the (3,) position errors [m] and the (3,) |heading errors| [rad]."""
+        observed = self.observe(snap, observation)
+        position, heading = self.errors(snap, self.rows)
+        return observed, position, heading
 
     @staticmethod
     def errors(snap, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -167,10 +195,7 @@ class TrackingParallelEnv(ParallelEnv):
         self.agents: list[str] = []
         self.render_mode = env.render_mode
         self.generator = ReferenceGenerator(env, expert)
-        bounds = self.generator.bounds
-        low = np.concatenate([base.observation_layout.low, -bounds]).astype(np.float32)
-        high = np.concatenate([base.observation_layout.high, bounds]).astype(np.float32)
-        self._obs_space = spaces.Box(low, high, dtype=np.float32)
+        self._obs_space = tracking_space(base.observation_layout, self.generator.bounds)
 
     @property
     def unwrapped(self):
@@ -186,13 +211,12 @@ class TrackingParallelEnv(ParallelEnv):
         """Advance the planner one step; the observations with their reference features, and the
         robots' position and heading errors (also written into ``infos``)."""
         snap = self.env.unwrapped.snapshot()
-        observed = self.generator.observe(snap, np.stack([obs[a] for a in self.possible_agents]))
-        position, heading = self.generator.errors(snap, self.generator.rows)
+        observed, position, heading = self.generator.track(snap, np.stack([obs[a] for a in self.possible_agents]))
         out = {a: observed[i] for i, a in enumerate(self.possible_agents)}
         for i, a in enumerate(self.possible_agents):
             if a in infos:
                 infos[a].update(tracking_error_m=float(position[i]), heading_error_rad=float(heading[i]),
-                                phase_index=PHASES.index(self.generator.phase))
+                                phase_index=self.generator.phase_index)
         return out, position, heading
 
     def reset(self, seed: int | None = None, options: dict | None = None):
@@ -206,10 +230,9 @@ class TrackingParallelEnv(ParallelEnv):
         obs, rewards, terminations, truncations, infos = self.env.step(actions)
         self.agents = list(self.env.agents)
         obs, position, heading = self._augment(obs, infos)
-        w = self.weights
         for i, a in enumerate(self.possible_agents):
             if a in rewards:
-                rewards[a] = float(rewards[a] - w.position * position[i] - w.heading * heading[i])
+                rewards[a] = float(self.weights.penalized(rewards[a], position[i], heading[i]))
         return obs, rewards, terminations, truncations, infos
 
     def state(self) -> np.ndarray:
