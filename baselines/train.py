@@ -2,7 +2,7 @@
 
     python -m baselines.train --algo ppo|sac|td3|bc|bc_ppo --task transport|track \\
         --scenario NAME|PATH --timesteps N --seed S --out DIR [--wrapper central|shared] \\
-        [--action-mode torque|velocity] [--hyperparams FILE] [--demos FILE] [--no-progress]
+        [--action-mode torque|velocity] [--hyperparams FILE] [--n-envs N] [--demos FILE] [--no-progress]
     python -m baselines.train --resume DIR
 
 What ``--timesteps`` counts: env steps of RL training for ppo, sac, td3 (on the centralized
@@ -15,7 +15,13 @@ style; ``--hyperparams`` names another file of the same form). Each task's entry
 ``n_envs``, ``eval_freq`` and ``checkpoint_freq`` (in timesteps), ``eval_episodes``, ``model``
 (the SB3 constructor's keyword arguments), ``bc`` (``bc.BCParams`` fields) and
 ``demo_steps``/``demo_noise`` for the cloning algorithms, and ``shared`` (overrides for
-``--wrapper shared``). Unknown keys are errors.
+``--wrapper shared``). Unknown keys are errors. ``--n-envs N`` overrides ``n_envs`` (the
+training games; the resolved value is saved in config.yml).
+
+Training envs: with ``n_envs > 1`` the games run batched, stepped together in one
+``transport_v1.vector_env`` (``baselines.vector.CentralSB3VecEnv`` / ``SharedSB3VecEnv``,
+equal bit for bit to a DummyVecEnv of ``CentralTransportEnv`` / to ``SharedVecEnv``); with
+``n_envs == 1`` (and for the eval env) the single env (DummyVecEnv / ``SharedVecEnv(1)``).
 
 Written to DIR:
 
@@ -25,7 +31,9 @@ Written to DIR:
   a separate eval env, reseeded before every evaluation so evaluations are comparable);
 * ``checkpoints/rl_model_<N>_steps.zip`` (and ``..._replay_buffer.pkl`` for SAC/TD3), each
   written atomically (to a temporary name, then renamed);
-* ``monitor/*.monitor.csv`` (SB3 Monitor files, one set per training session) and
+* ``monitor/*.monitor.csv`` (SB3 Monitor files, one set per training session: for the
+  centralized wrapper with one game ``train_s<k>_0.monitor.csv``, else one VecMonitor file
+  ``train_s<k>.monitor.csv`` for all games) and
   ``logs/session_<k>/`` (SB3's progress.csv and TensorBoard events);
 * ``demos.npz`` and ``bc.json`` (losses) for bc and bc_ppo;
 * ``training.json``: timesteps, wall time, SB3 fps (env steps per second of learning, over all
@@ -145,6 +153,17 @@ def check_choices(algo: str, task: str, wrapper: str) -> None:
             raise ConfigError(f"{flag} must be one of {', '.join(choices)}, got {value!r}")
 
 
+def parse_n_envs(text: str) -> int:
+    """The ``--n-envs`` value: an integer >= 1, else ``ConfigError``."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = None
+    if value is None or value < 1:
+        raise ConfigError(f"--n-envs must be an integer >= 1, got {text!r}")
+    return value
+
+
 @dataclasses.dataclass(frozen=True)
 class TrainConfig:
     """One training run (written to DIR/config.yml)."""
@@ -188,26 +207,33 @@ class TrainConfig:
 
 # ---------------------------------------------------------------------- envs
 def make_vec_env(cfg: TrainConfig, n: int, seed: int, monitor: pathlib.Path | None):
-    """The training or evaluation VecEnv of ``cfg``'s wrapper: ``n`` Monitor-wrapped
-    ``CentralTransportEnv`` copies (DummyVecEnv), or a VecMonitor over ``SharedVecEnv(n)``.
-    Seeded with ``seed`` (game g with ``seed + g``)."""
+    """The training or evaluation VecEnv of ``cfg``'s wrapper, seeded with ``seed`` (game g
+    with ``seed + g``). For ``n > 1``, the batched adapters of ``baselines.vector`` (the n games
+    stepped together in one ``transport_v1.vector_env``) under a VecMonitor: ``CentralSB3VecEnv(n)``
+    or ``SharedSB3VecEnv(n)``. For ``n == 1``: a Monitor-wrapped ``CentralTransportEnv`` in a
+    DummyVecEnv, or a VecMonitor over ``SharedVecEnv(1)``. Both forms give the same episodes
+    bit for bit (``tests/test_baselines_vector.py``); only the Monitor files differ (one per
+    game for a DummyVecEnv, one per VecMonitor)."""
     from stable_baselines3.common.monitor import Monitor
     from stable_baselines3.common.vec_env import DummyVecEnv, VecMonitor
 
-    if cfg.wrapper == "central":
+    filename = None if monitor is None else str(monitor)
+    if n > 1:
+        from .vector import CentralSB3VecEnv, SharedSB3VecEnv
+
+        adapter = CentralSB3VecEnv if cfg.wrapper == "central" else SharedSB3VecEnv
+        venv = VecMonitor(adapter(n, task=cfg.task, **cfg.env_kwargs()), filename=filename, info_keywords=("is_success",))
+    elif cfg.wrapper == "central":
         from .centralized import CentralTransportEnv
 
-        def factory(i):
-            return lambda: Monitor(CentralTransportEnv(task=cfg.task, **cfg.env_kwargs()),
-                                   filename=None if monitor is None else str(monitor.with_name(f"{monitor.name}_{i}")),
-                                   info_keywords=("is_success",))
-
-        venv = DummyVecEnv([factory(i) for i in range(n)])
+        venv = DummyVecEnv([lambda: Monitor(CentralTransportEnv(task=cfg.task, **cfg.env_kwargs()),
+                                            filename=None if monitor is None else f"{filename}_0",
+                                            info_keywords=("is_success",))])
     else:
         from .shared import SharedVecEnv
 
-        venv = VecMonitor(SharedVecEnv(n, task=cfg.task, **cfg.env_kwargs()),
-                          filename=None if monitor is None else str(monitor), info_keywords=("is_success",))
+        venv = VecMonitor(SharedVecEnv(n, task=cfg.task, **cfg.env_kwargs()), filename=filename,
+                          info_keywords=("is_success",))
     venv.seed(seed)
     return venv
 
@@ -453,6 +479,7 @@ def main(argv=None) -> int:
     parser.add_argument("--wrapper", default="central", help="central (joint action) or shared (one policy per robot)")
     parser.add_argument("--action-mode", default="torque")
     parser.add_argument("--hyperparams", type=pathlib.Path, default=None, help="hyperparameter YAML (default: the built-in)")
+    parser.add_argument("--n-envs", default=None, help="training games, overriding the hyperparameters' n_envs")
     parser.add_argument("--demos", default=None, help="an existing demonstration dataset (bc, bc_ppo)")
     parser.add_argument("--resume", type=pathlib.Path, default=None, help="continue the run in this folder")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -479,6 +506,8 @@ def main(argv=None) -> int:
                 raise ConfigError(f"--demos {args.demos!r} is not a file")
             check_choices(args.algo, args.task, args.wrapper)  # before the hyperparameter file is read
             hp = load_hyperparams(args.algo, args.task, args.wrapper, args.hyperparams)
+            if args.n_envs is not None:
+                hp["n_envs"] = parse_n_envs(args.n_envs)
             cfg = TrainConfig(args.algo, args.task, args.scenario, args.timesteps, args.seed, args.wrapper,
                               args.action_mode, hp, None if args.demos is None else str(pathlib.Path(args.demos).resolve()))
             out, resume = args.out, False
