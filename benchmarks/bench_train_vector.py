@@ -2,7 +2,7 @@
 task's planner costs a batch.
 
     python -m benchmarks.bench_train_vector [--steps 20000] [--envs 64] [--rollout 2048] \\
-        [--scenario paper_convex] [--worlds 16] [--env-steps 3000] [--out FILE]
+        [--scenario paper_convex] [--worlds 16] [--env-steps 16000] [--out FILE]
 
 1. ``model.learn`` fps (timesteps / seconds, what SB3 logs as ``time/fps``) of PPO on the
    centralized ``transport`` task, through ``baselines.train.make_vec_env``: with 1 game (a
@@ -74,7 +74,7 @@ def main(argv=None) -> int:
     parser.add_argument("--rollout", type=int, default=2048, help="timesteps per PPO update (n_steps x n_envs)")
     parser.add_argument("--scenario", default="paper_convex")
     parser.add_argument("--worlds", type=int, default=16, help="worlds of the transport/track env-step case")
-    parser.add_argument("--env-steps", type=int, default=3000, help="world-steps per env-step case")
+    parser.add_argument("--env-steps", type=int, default=16000, help="world-steps per env-step case")
     parser.add_argument("--out", type=pathlib.Path, default=None, help="also write the rows as JSON")
     args = parser.parse_args(argv)
     for name in ("steps", "envs", "rollout", "worlds", "env_steps"):

@@ -268,31 +268,29 @@ def test_bad_actions_raise_and_leave_every_world_untouched(kind, task):
         ref = SyncVectorEnv(central_envs(task, n), autoreset_mode=AutoresetMode.SAME_STEP)
         vec = CentralVectorEnv(n, task, scenario=PUSH, max_cycles=MAX_CYCLES)
         same(ref.reset(seed=1), vec.reset(seed=1))
-        step = lambda env, a: env.step(a)
         width, rows = 6, n
     else:
         ref, vec = sb3_pair(kind, task, n)
         ref.seed(1), vec.seed(1)
         same(ref.reset(), vec.reset())
-        step = lambda env, a: env.step(a)
         width, rows = (6, n) if kind == "central" else (2, 3 * n)
     rng = np.random.default_rng(4)
     for _ in range(3):
         a = actions(rng, rows, width)
-        same(list(step(ref, a)), list(step(vec, a)))
+        same(list(ref.step(a)), list(vec.step(a)))
     before = vec.parallel.state().copy()
     bad = actions(rng, rows, width)
     bad[rows - 1, 1] = np.nan  # only the last world's action is bad
     with pytest.raises(ValueError, match="NaN or inf"):
-        step(vec, bad)
+        vec.step(bad)
     with pytest.raises(ValueError, match="shape"):
-        step(vec, actions(rng, rows, width + 1))
+        vec.step(actions(rng, rows, width + 1))
     with pytest.raises(ValueError, match="shape"):
-        step(vec, actions(rng, rows + 1, width))
+        vec.step(actions(rng, rows + 1, width))
     assert np.array_equal(vec.parallel.state(), before)
     for _ in range(3):  # every world, and every planner, is as if the bad calls never happened
         a = actions(rng, rows, width)
-        same(list(step(ref, a)), list(step(vec, a)))
+        same(list(ref.step(a)), list(vec.step(a)))
 
 
 # ------------------------------------------------------------------ training
