@@ -59,9 +59,8 @@ class TrackingVectorEnv:
     ``heading_error_rad`` [rad] and ``phase_index`` added (in ``final_info`` too).
 
     Same-step autoreset: the final step of an ended world is augmented with that world's last
-    snapshot, which the vector env's autoreset would overwrite; it is taken just before the
-    world's reset (each world env's ``reset`` is wrapped to keep it; the vector env resets an
-    ended world with ``reset()``). Its final observations and infos are in ``final_obs`` and
+    snapshot (``infos["final_snapshot"][k]`` of the vector env, taken before its autoreset).
+    Its final observations and infos are in ``final_obs`` and
     ``final_info``, its reward carries the final step's penalty, and its new first observation
     the new episode's reference.
     """
@@ -77,23 +76,6 @@ class TrackingVectorEnv:
         self.max_cycles = venv.max_cycles
         self.generators = [ReferenceGenerator(venv.world_env(k), expert) for k in range(self.num_envs)]
         self._space = tracking_space(venv.observation_layout, self.generators[0].bounds)
-        self._last_snapshots: dict[int, object] = {}
-        self._stepping = False
-        for k in range(self.num_envs):
-            self._keep_last_snapshot(k)
-
-    def _keep_last_snapshot(self, k: int) -> None:
-        """Wrap world k's ``reset`` so that a reset inside ``step`` (an autoreset) first keeps
-        the ended episode's last snapshot."""
-        world = self.venv.world_env(k)
-        reset = world.reset
-
-        def reset_keeping_last(seed=None, options=None):
-            if self._stepping:
-                self._last_snapshots[k] = world.snapshot()
-            return reset(seed=seed, options=options)
-
-        world.reset = reset_keeping_last
 
     # ------------------------------------------------------------------ spaces
     def single_observation_space(self, agent: str):
@@ -142,12 +124,7 @@ class TrackingVectorEnv:
 
     def step(self, actions):
         """Step every world (see ``TransportVectorEnv.step``), then every world's planner."""
-        self._last_snapshots.clear()
-        self._stepping = True
-        try:
-            obs, rewards, terminations, truncations, infos = self.venv.step(actions)
-        finally:
-            self._stepping = False
+        obs, rewards, terminations, truncations, infos = self.venv.step(actions)
         agents = self.possible_agents
         base = np.stack([obs[a] for a in agents], axis=1)
         final_base = np.stack([infos["final_obs"][a] for a in agents], axis=1)
@@ -156,7 +133,7 @@ class TrackingVectorEnv:
         final_out, final_errors, final_phase = self._empty()
         for k in range(self.num_envs):
             if ended[k]:
-                self._track(k, self._last_snapshots[k], final_base[k], final_out, final_errors, final_phase)
+                self._track(k, infos["final_snapshot"][k], final_base[k], final_out, final_errors, final_phase)
                 self.generators[k].reset()
             self._track(k, self.venv.world_env(k).snapshot(), base[k], out, errors, phase)
         step_errors = np.where(ended[None, :, None], final_errors, errors)  # the errors of the step just taken

@@ -51,6 +51,9 @@ def _compare_with_singles(num_envs: int, steps: int, seed, action_seed: int = 0,
                 counts["terminated"] += bool(te["robot_0"])
                 for a in AGENTS:
                     assert np.array_equal(infos["final_obs"][a][k], o[a])
+                last = single.snapshot()
+                assert infos["final_snapshot"][k].step == last.step
+                assert np.array_equal(infos["final_snapshot"][k].object_pose, last.object_pose)
                 before = single.scenario
                 o, inf = single.reset()
                 counts["new_scenarios"] += single.scenario != before
@@ -58,6 +61,7 @@ def _compare_with_singles(num_envs: int, steps: int, seed, action_seed: int = 0,
                     for key in INFO_KEYS:
                         assert infos[a][key][k] == inf[a][key], (t, k, key)
             else:
+                assert infos["final_snapshot"][k] is None
                 for a in AGENTS:
                     assert not infos["final_obs"][a][k].any()
             for a in AGENTS:

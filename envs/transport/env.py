@@ -301,6 +301,8 @@ class TransportEnv(ParallelEnv, EzPickle):
         self._noise_rng: np.random.Generator | None = None
         # A fixed scenario is loaded (and validated) once, here.
         self._fixed_scenario = None if self.random_scenarios else load_scenario(scenario, robot_radius=robot.radius)
+        self._fixed_support: float | None = None
+        """The fixed scenario's object support radius [m], once the first reset computed it."""
         self.possible_agents = list(AGENTS)
         self.agents: list[str] = []
         self.observation_layout = agent_layout(observation)
@@ -355,14 +357,19 @@ class TransportEnv(ParallelEnv, EzPickle):
             if self.random_scenarios else self._fixed_scenario
         self.scenario = scenario
         truth = nominal_physics(scenario, self.robot)
+        # A fixed scenario's object is the same on every reset (randomization scales its mass
+        # and friction, not its shape): its support radius is computed once.
+        known = {"object_support_radius": self._fixed_support} if not self.random_scenarios else {}
         slot = (self._batch.physics, self._row)
         if self.randomization is None:
-            self.world = World(scenario, self.robot, self.physics, batch=slot)
+            self.world = World(scenario, self.robot, self.physics, batch=slot, **known)
         else:
             truth = draw_physics(self.randomization, self._randomization_rng, truth)
             self._noise_rng = np.random.default_rng(int(self._randomization_rng.integers(2**63)))
             self.world = World(truth.scenario(scenario), truth.robot(self.robot), self.physics,
-                               motor_scale=truth.motor_scale, firmware=self.robot, batch=slot)
+                               motor_scale=truth.motor_scale, firmware=self.robot, batch=slot, **known)
+        if not self.random_scenarios:
+            self._fixed_support = self.world.object_support_radius
         self._truth = truth
         self._truth_dict = truth.as_dict()
         self._sensor = RangeSensor(scenario)

@@ -15,6 +15,7 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 from gymnasium import spaces
+from gymnasium.vector import AutoresetMode
 
 from .batch import StepBatch
 from .env import REWARD_INFO_KEYS, TransportEnv
@@ -62,8 +63,10 @@ class TransportVectorEnv:
     observations it returns are its next episode's first ones. Its last observation is in
     ``infos["final_obs"][agent]`` (``(num_envs, obs_dim)``, rows of worlds that did not end
     are zero) and its last infos in ``infos["final_info"][agent][key]``; the mask
-    ``infos["_final_obs"]`` (``(num_envs,)`` bool; ``infos["_final_info"]`` is the same)
-    says which worlds ended. The reward, termination and truncation returned are those of the
+    ``infos["_final_obs"]`` (``(num_envs,)`` bool; ``infos["_final_info"]`` a copy of it)
+    says which worlds ended; ``infos["final_snapshot"]`` (a list of ``num_envs``) holds each
+    ended world's last ``Snapshot`` (None for the others), for wrappers that read the world
+    (the ``track`` task's planner). The reward, termination and truncation returned are those of the
     ended episode's last step.
 
     Bad actions (a missing or unknown agent, a wrong shape, NaN or inf, entries that are not
@@ -77,7 +80,7 @@ class TransportVectorEnv:
     single env that is world k; read it, do not step it).
     """
 
-    metadata = {"name": "transport_v1_vector", "render_modes": ["rgb_array"], "autoreset_mode": "same_step"}
+    metadata = {"name": "transport_v1_vector", "render_modes": ["rgb_array"], "autoreset_mode": AutoresetMode.SAME_STEP}
 
     def __init__(self, num_envs: int, **kwargs):
         if isinstance(num_envs, bool) or not (isinstance(num_envs, (int, np.integer)) and num_envs >= 1):
@@ -168,11 +171,13 @@ class TransportVectorEnv:
         ended = np.flatnonzero(terminated | truncated)
         infos = {a: {key: value.copy() for key, value in info.items()} for a in self.possible_agents}
         infos["_final_obs"] = np.zeros(self.num_envs, dtype=bool)
-        infos["_final_info"] = infos["_final_obs"]
+        infos["final_snapshot"] = [None] * self.num_envs
         infos["final_obs"] = {a: np.zeros_like(obs[:, i]) for i, a in enumerate(self.possible_agents)}
         infos["final_info"] = {a: {key: np.zeros_like(value) for key, value in info.items()} for a in self.possible_agents}
         if ended.size:
             infos["_final_obs"][ended] = True
+            for k in ended.tolist():
+                infos["final_snapshot"][k] = self._envs[k].snapshot()
             for i, a in enumerate(self.possible_agents):
                 infos["final_obs"][a][ended] = obs[ended, i]
                 for key, value in info.items():
@@ -183,6 +188,7 @@ class TransportVectorEnv:
             for a in self.possible_agents:
                 for key, value in reset_info[a].items():
                     infos[a][key][ended] = value[ended]
+        infos["_final_info"] = infos["_final_obs"].copy()
         split = self._split(obs)
         per_agent = lambda x: {a: x.copy() if i else x for i, a in enumerate(self.possible_agents)}
         return split, per_agent(rewards), per_agent(terminated), per_agent(truncated), infos

@@ -137,10 +137,13 @@ class World:
             for the robot's nominal mass and inertia, not for the drawn ones.
         batch: ``(PhysicsBatch, k)``: the world becomes row k of that batch (the vector env's);
             default a batch of one of its own.
+        object_support_radius: the object's ``support_radius`` [m] when the caller knows it
+            (an env resetting the same object again); computed when None.
     """
 
     def __init__(self, scenario: Scenario, robot: RobotParams, physics: PhysicsParams, kernel: str = "auto",
-                 *, motor_scale: float = 1.0, firmware: RobotParams | None = None, batch: tuple | None = None):
+                 *, motor_scale: float = 1.0, firmware: RobotParams | None = None, batch: tuple | None = None,
+                 object_support_radius: float | None = None):
         if isinstance(motor_scale, bool) or not (isinstance(motor_scale, (int, float)) and math.isfinite(motor_scale)
                                                   and motor_scale > 0):
             raise ValueError(f"motor_scale must be a finite positive number, got {motor_scale!r}")
@@ -167,7 +170,7 @@ class World:
         self.space = space
         self._add_walls()
         self._add_obstacles()
-        self._add_object()
+        self._add_object(object_support_radius)
         self._add_robots()
         self._install_contact_handlers()
         self._loop_constants()
@@ -207,7 +210,7 @@ class World:
                 shape.friction = self._shape_friction
                 self.space.add(shape)
 
-    def _add_object(self) -> None:
+    def _add_object(self, known_support_radius: float | None) -> None:
         sc = self.scenario
         verts = np.array(sc.object_vertices, dtype=float)
         poly = Polygon(verts)
@@ -234,7 +237,7 @@ class World:
         # (translation) and a gear (rotation) to the ground, max_bias 0, whose force and torque
         # limits share one limit surface; the substep kernel (``kernel.make_world_substeps``) sets them every substep.
         friction_force = sc.object_friction * sc.object_mass * GRAVITY
-        self.object_support_radius = support_radius(local)
+        self.object_support_radius = support_radius(local) if known_support_radius is None else float(known_support_radius)
         self.object_friction_limits = (friction_force, friction_force * self.object_support_radius)
         """(f_max [N], m_max [N m]): the ground friction's force limit mu m g in pure translation
         and its torque limit mu m g rho in pure rotation, the axes of the limit-surface ellipse."""
