@@ -34,10 +34,14 @@ from envs import transport_v1
 from envs.transport.kernel import resolve_kernel
 
 
-def _pin(core: int | None = None) -> None:
-    if hasattr(os, "sched_setaffinity"):
-        cores = sorted(os.sched_getaffinity(0))
-        os.sched_setaffinity(0, {cores[0] if core is None else cores[core % len(cores)]})
+CORES = sorted(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else []
+"""The cores this process may use, read at import (before ``main`` pins itself to the first)."""
+
+
+def _pin(core: int = 0) -> None:
+    """Pin this process to the ``core``-th of ``CORES`` (where the OS allows it)."""
+    if CORES:
+        os.sched_setaffinity(0, {CORES[core % len(CORES)]})
 
 
 def time_vector(scenario: str, n: int, steps: int, seed: int) -> dict:
@@ -111,7 +115,8 @@ def memory_per_world(scenario: str, n: int, seed: int) -> float | None:
 
 
 def _scaling_child(core: int, scenario: str, n: int, steps: int, seed: int, barrier, queue) -> None:
-    _pin(core)
+    if CORES:
+        os.sched_setaffinity(0, {core})
     venv = transport_v1.vector_env(n, scenario=scenario)
     venv.reset(seed=seed + core * n)
     rng = np.random.default_rng(seed + core)
@@ -128,7 +133,8 @@ def scaling(scenario: str, n: int, steps: int, seed: int, processes: int) -> lis
     """env-steps/s of each of ``processes`` simultaneous processes, each pinned to a core."""
     ctx = mp.get_context("spawn")
     barrier, queue = ctx.Barrier(processes), ctx.Queue()
-    procs = [ctx.Process(target=_scaling_child, args=(c, scenario, n, steps, seed, barrier, queue))
+    cores = CORES or [0]
+    procs = [ctx.Process(target=_scaling_child, args=(cores[c % len(cores)], scenario, n, steps, seed, barrier, queue))
              for c in range(processes)]
     for p in procs:
         p.start()

@@ -22,17 +22,19 @@ EXPECTED_OUTPUT = {
     4: ("torch.Size([50, 3, 71])", "torch.Size([50, 3])", "torch.Size([2, 20, 3, 1])"),
     # The SuperSuit bug the page documents: the day it is fixed, this fails and the page changes.
     5: ("SuperSuit cannot be seeded: 'ConcatVecEnv' object has no attribute 'seed'",),
+    6: ("(64, 71) (64,)\n", "(8, 213) (8, 6)\n", "1024\n"),
 }
 """Lines each block prints (what its comments promise)."""
 
 
-def test_the_quickstart_has_its_five_sections_as_python_blocks():
-    # 1 has one block, 2 has two (gymnasium.make, SubprocVecEnv), 3, 4 and 5 one each.
-    assert len(BLOCKS) == 6
+def test_the_quickstart_has_its_six_sections_as_python_blocks():
+    # 1 has one block, 2 has two (gymnasium.make, SubprocVecEnv), 3, 4, 5 and 6 one each.
+    assert len(BLOCKS) == 7
     text = "\n".join(BLOCKS)
     for needle in ("transport_v1.parallel_env", "transport_v1.env", 'gymnasium.make("transport/CentralTransport-v0"',
                    '"baselines:transport/CentralTransport-v0"', "vec_env_cls=SubprocVecEnv", "SharedVecEnv",
-                   "PettingZooWrapper", "check_env_specs", "concat_vec_envs_v1"):
+                   "PettingZooWrapper", "check_env_specs", "concat_vec_envs_v1", "transport_v1.vector_env",
+                   "gymnasium.make_vec", "CentralSB3VecEnv"):
         assert needle in text, needle
 
 
