@@ -31,6 +31,7 @@ def time_env(scenario: str, action_mode: str, steps: int, seed: int) -> float:
     rng = np.random.default_rng(seed)
     actions = rng.uniform(-1.0, 1.0, size=(steps, 3, 2)).astype(np.float32)
     agents = env.possible_agents
+    env.step({a: actions[0, i] for i, a in enumerate(agents)})  # compiles the kernel on first use (not timed)
     start = time.perf_counter()
     for k in range(steps):
         env.step({agents[0]: actions[k, 0], agents[1]: actions[k, 1], agents[2]: actions[k, 2]})

@@ -30,6 +30,7 @@ import time
 
 import numpy as np
 
+from benchmarks.bench_env import time_env
 from envs import transport_v1
 from envs.transport.kernel import resolve_kernel
 
@@ -65,22 +66,6 @@ def time_vector(scenario: str, n: int, steps: int, seed: int) -> dict:
         venv.step(actions[k])
     elapsed = time.perf_counter() - start
     return {"env_steps_per_s": n * steps / elapsed, "kernel_share": kernel_time[0] / elapsed}
-
-
-def time_single(scenario: str, steps: int, seed: int) -> float:
-    """Steps/s of one ``parallel_env`` in a Python loop (auto-resetting on episode end)."""
-    env = transport_v1.parallel_env(scenario=scenario)
-    env.reset(seed=seed)
-    rng = np.random.default_rng(seed)
-    actions = rng.uniform(-1.0, 1.0, size=(steps, 3, 2)).astype(np.float32)
-    agents = env.possible_agents
-    env.step({a: actions[0, i] for i, a in enumerate(agents)})
-    start = time.perf_counter()
-    for k in range(steps):
-        env.step({agents[0]: actions[k, 0], agents[1]: actions[k, 1], agents[2]: actions[k, 2]})
-        if not env.agents:
-            env.reset()
-    return steps / (time.perf_counter() - start)
 
 
 def _rss_mb() -> float:
@@ -161,7 +146,7 @@ def main(argv=None) -> None:
         parser.error("--worlds, --steps, --single-steps and --repeats must be >= 1; --memory-worlds and "
                      "--processes >= 0")
     _pin()
-    single = max(time_single(args.scenario, args.single_steps, args.seed) for _ in range(args.repeats))
+    single = max(time_env(args.scenario, "torque", args.single_steps, args.seed) for _ in range(args.repeats))
     rows = []
     for n in args.worlds:
         runs = [time_vector(args.scenario, n, args.steps, args.seed) for _ in range(args.repeats)]

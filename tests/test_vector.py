@@ -130,28 +130,27 @@ def test_seeding_conventions():
             venv.reset(seed=bad)
 
 
-def test_determinism_across_processes(tmp_path):
-    code = textwrap.dedent(f"""
-        import numpy as np
-        from envs import transport_v1
-        venv = transport_v1.vector_env(4, scenario="random", max_cycles=15)
-        obs, _ = venv.reset(seed=21)
-        rng = np.random.default_rng(2)
-        out = []
-        for _ in range(40):
-            obs, rew, *_ = venv.step(rng.uniform(-1, 1, (4, 3, 2)))
-            out.append(np.concatenate([obs["robot_1"].ravel(), rew["robot_1"]]))
-        np.save({str(tmp_path / "child.npy")!r}, np.array(out))
-    """)
-    subprocess.run([sys.executable, "-c", code], check=True, cwd=str(__import__("pathlib").Path(__file__).parents[1]))
+def vector_rollout() -> np.ndarray:
+    """40 steps of 4 random worlds with seeded actions (autoresets included): robot_1's
+    observations and rewards."""
     venv = transport_v1.vector_env(4, scenario="random", max_cycles=15)
-    obs, _ = venv.reset(seed=21)
+    venv.reset(seed=21)
     rng = np.random.default_rng(2)
     out = []
     for _ in range(40):
         obs, rew, *_ = venv.step(rng.uniform(-1, 1, (4, 3, 2)))
         out.append(np.concatenate([obs["robot_1"].ravel(), rew["robot_1"]]))
-    assert np.array_equal(np.array(out), np.load(tmp_path / "child.npy"))
+    return np.array(out)
+
+
+def test_determinism_across_processes(tmp_path):
+    code = textwrap.dedent(f"""
+        import numpy as np
+        from tests.test_vector import vector_rollout
+        np.save({str(tmp_path / "child.npy")!r}, vector_rollout())
+    """)
+    subprocess.run([sys.executable, "-c", code], check=True, cwd=str(__import__("pathlib").Path(__file__).parents[1]))
+    assert np.array_equal(vector_rollout(), np.load(tmp_path / "child.npy"))
 
 
 def test_bad_actions_raise_and_leave_every_world_untouched():

@@ -33,8 +33,9 @@ prefers nodes nearer the goal, which cuts expansions on open maps at no measurab
 
 EXACT_FALLBACK_SLACK = 0.01
 """A refined path longer than (1 + this) x the straight start-goal distance, a lower bound of
-the optimum, is compared with the exact visibility-graph path, and the shorter one is kept; so
-``search(refine=True)`` is never more than 1 % longer than the exact optimum on its geometry."""
+the optimum, is compared with the exact visibility-graph path, which replaces it where the grid
+path is more than (1 + this) x longer; so ``search(refine=True)`` is never more than 1 % longer
+than the exact optimum on its geometry, and the grid's path is kept wherever it is that good."""
 
 MAX_LINK_RING = 4
 """Largest Chebyshev ring [cells] searched for free cell centres to link the start/goal to."""
@@ -89,9 +90,10 @@ def search(space: FreeSpace, start: Sequence[float], goal: Sequence[float], algo
     exact geometry, and guarantees 1 % of the optimum: where the path is longer than
     (1 + ``EXACT_FALLBACK_SLACK``) x the straight-line distance (a lower bound), or where the
     grid finds no path (a gap narrower than a cell may still be passable), the exact
-    visibility-graph path (:func:`~.visibility.visibility_shortest_path`) is computed and the
-    shorter one returned. ``refine=False`` returns the bare Theta* / Lazy Theta* path (few
-    corners, each half a cell or more off the inflated obstacles).
+    visibility-graph path (:func:`~.visibility.visibility_shortest_path`) is computed, and it
+    replaces the grid path where that is more than 1 % longer. ``refine=False`` returns the
+    bare Theta* / Lazy Theta* path (few corners, each half a cell or more off the inflated
+    obstacles).
 
     Raises :class:`NoPathError` when the start or goal is not in free space or the goal cannot be
     reached, ``ValueError`` on an unknown ``algorithm``.
@@ -240,8 +242,8 @@ def _exact_fallback(space: FreeSpace, start, goal, result: SearchResult | None) 
         if result is None:
             raise
         return result
-    if result is not None and result.length <= length:
-        return result
+    if result is not None and result.length <= (1.0 + EXACT_FALLBACK_SLACK) * length:
+        return result  # within the slack of the optimum: keep the grid's path
     expansions, los = (result.expansions, result.los_checks) if result is not None else (0, 0)
     return SearchResult(path, length, expansions, los)
 
