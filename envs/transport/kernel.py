@@ -392,9 +392,9 @@ def _numba_kernel():
             p = ptrs[k]
             world_substeps(p[0], p[1:4], p[4:7], p[7], p[8], p[9], consts[k], integ[k], budget[k], touches[k],
                            cmds[j], velocity_mode, substeps, dt)
-            for j in range(4):  # robots 0-2, then the object: x, y, angle, vx, vy, omega
-                b = p[1 + j] if j < 3 else p[7]
-                row = out[k, j]
+            for q in range(4):  # robots 0-2, then the object: x, y, angle, vx, vy, omega
+                b = p[1 + q] if q < 3 else p[7]
+                row = out[k, q]
                 row[0] = load(b + P)
                 row[1] = load(b + P + 8)
                 row[2] = load(b + A)
