@@ -6,7 +6,9 @@ Each case trains from scratch with the built-in hyperparameters (``baselines/hyp
 minus evaluations and checkpoints, on one thread (``torch.set_num_threads(1)``), and prints
 timesteps / seconds of ``learn`` (what SB3 logs as ``time/fps``). A timestep is a team step on
 the centralized wrapper and a robot step on the shared one, so the table also gives game steps
-per second (a third of the shared figure). Run it on an idle machine: the figures are wall-clock.
+per second (a third of the shared figure). The env is reset and stepped once before ``learn``, so
+numba's compilation of the kernel (on first use in a process) is not timed. Run it on an idle
+machine: the figures are wall-clock.
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ CASES = (("ppo", "central", "transport"), ("ppo", "shared", "transport"), ("ppo"
 
 
 def measure(algo: str, wrapper: str, task: str, steps: int, scenario: str) -> dict:
+    import numpy as np
     import torch
 
     from baselines.train import TrainConfig, _new_model, load_hyperparams, make_vec_env
@@ -30,6 +33,8 @@ def measure(algo: str, wrapper: str, task: str, steps: int, scenario: str) -> di
     hp = load_hyperparams(algo, task, wrapper)
     cfg = TrainConfig(algo, task, scenario, steps, 0, wrapper, "torque", hp)
     env = make_vec_env(cfg, hp["n_envs"], 0, None)
+    env.reset()
+    env.step(np.array([env.action_space.sample() for _ in range(env.num_envs)]))  # numba compiles on first use: not timed
     model = _new_model(cfg, hp, env)
     tic = time.perf_counter()
     model.learn(total_timesteps=steps)
