@@ -100,7 +100,7 @@ class TransportVectorEnv:
         self.observation_layout = first.observation_layout
         self.state_layout = first.state_layout
         n = self.num_envs
-        single_obs, single_act = first.observation_space(self.possible_agents[0]), first.action_space(self.possible_agents[0])
+        single_obs = first.observation_space(self.possible_agents[0])
         self._observation_spaces = {a: spaces.Box(np.tile(single_obs.low, (n, 1)), np.tile(single_obs.high, (n, 1)),
                                                   dtype=np.float32) for a in self.possible_agents}
         self._action_spaces = {a: spaces.Box(-1.0, 1.0, (n, 2), dtype=np.float32) for a in self.possible_agents}
