@@ -206,19 +206,21 @@ class TrainConfig:
 
 
 # ---------------------------------------------------------------------- envs
-def make_vec_env(cfg: TrainConfig, n: int, seed: int, monitor: pathlib.Path | None):
+def make_vec_env(cfg: TrainConfig, n: int, seed: int, monitor: pathlib.Path | None, batched: bool | None = None):
     """The training or evaluation VecEnv of ``cfg``'s wrapper, seeded with ``seed`` (game g
-    with ``seed + g``). For ``n > 1``, the batched adapters of ``baselines.vector`` (the n games
-    stepped together in one ``transport_v1.vector_env``) under a VecMonitor: ``CentralSB3VecEnv(n)``
-    or ``SharedSB3VecEnv(n)``. For ``n == 1``: a Monitor-wrapped ``CentralTransportEnv`` in a
-    DummyVecEnv, or a VecMonitor over ``SharedVecEnv(1)``. Both forms give the same episodes
+    with ``seed + g``). Batched (``batched``, default ``n > 1``): the adapters of
+    ``baselines.vector`` (the n games stepped together in one ``transport_v1.vector_env``) under
+    a VecMonitor, ``CentralSB3VecEnv(n)`` or ``SharedSB3VecEnv(n)``; a batched training's
+    evaluation env is batched too, so that SB3's EvalCallback sees the training env's type.
+    Else: a Monitor-wrapped ``CentralTransportEnv`` in a DummyVecEnv, or a VecMonitor over
+    ``SharedVecEnv(n)``. Both forms give the same episodes
     bit for bit (``tests/test_baselines_vector.py``); only the Monitor files differ (one per
     game for a DummyVecEnv, one per VecMonitor)."""
     from stable_baselines3.common.monitor import Monitor
     from stable_baselines3.common.vec_env import DummyVecEnv, VecMonitor
 
     filename = None if monitor is None else str(monitor)
-    if n > 1:
+    if n > 1 if batched is None else batched:
         from .vector import CentralSB3VecEnv, SharedSB3VecEnv
 
         adapter = CentralSB3VecEnv if cfg.wrapper == "central" else SharedSB3VecEnv
@@ -423,7 +425,8 @@ def train(cfg: TrainConfig, out: os.PathLike, progress_bar: bool = True, resume:
     rl_steps = 0 if cfg.algo == "bc" else cfg.timesteps
     learn_s = 0.0
     if rl_steps > model.num_timesteps:
-        eval_env = make_vec_env(cfg, 1, EVAL_SEED + SEED_STRIDE * cfg.seed, out / "monitor" / f"eval_s{k}")
+        eval_env = make_vec_env(cfg, 1, EVAL_SEED + SEED_STRIDE * cfg.seed, out / "monitor" / f"eval_s{k}",
+                                batched=hp["n_envs"] > 1)
         callbacks = _callbacks(cfg, hp, out, eval_env, session)
         tic = time.perf_counter()
         before = model.num_timesteps

@@ -333,11 +333,19 @@ def dataclass_replace(cfg, **changes):
 
 def test_train_command_with_n_envs(tmp_path, capsys):
     hp = tmp_path / "hp.yml"
-    hp.write_text(yaml.safe_dump({"transport": {"n_envs": 1, "model": {"n_steps": 16, "batch_size": 64, "n_epochs": 1,
-                                                                       "policy_kwargs": {"net_arch": [16]}}}}))
+    hp.write_text(yaml.safe_dump({"transport": {"n_envs": 1, "eval_freq": 64, "eval_episodes": 1,
+                                                "model": {"n_steps": 16, "batch_size": 64, "n_epochs": 1,
+                                                          "policy_kwargs": {"net_arch": [16]}}}}))
     out = tmp_path / "run"
     args = ["--algo", "ppo", "--timesteps", "64", "--hyperparams", str(hp), "--no-progress"]
-    assert T.main([*args, "--out", str(out), "--n-envs", "4"]) == 0
+    import warnings
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        assert T.main([*args, "--out", str(out), "--n-envs", "4"]) == 0
+    # The evaluation env of a batched training is batched too: SB3's EvalCallback sees one type.
+    assert not [w for w in caught if "not of the same type" in str(w.message)]
+    assert (out / "monitor" / "eval_s0.monitor.csv").is_file()
     capsys.readouterr()
     assert yaml.safe_load((out / "config.yml").read_text())["hyperparams"]["n_envs"] == 4
     assert json.loads((out / "training.json").read_text())["timesteps"] == 64  # one rollout of 16 steps x 4 games
