@@ -171,3 +171,16 @@ def test_replaced_world_cannot_write_into_its_successors_row():
     old.space.remove(*old.robot_shapes)  # ends the old contacts: separate callbacks fire
     assert (old._object_touches < touching).any()
     assert np.array_equal(env._batch.physics.touches[0], row[0]) and np.array_equal(env._batch.physics.hazards[0], row[1])
+
+
+def test_a_batch_row_without_a_world_is_never_stepped():
+    """The kernel dereferences each row's addresses: a row no world was bound to raises instead."""
+    batch = kernels.PhysicsBatch(2)
+    env = transport_v1.parallel_env(scenario="paper_concave")
+    env.reset(seed=0)
+    World(env.scenario, env.robot, env.physics, batch=(batch, 0))
+    with pytest.raises(RuntimeError, match="not been built"):
+        batch.step(np.zeros((2, 3, 2)), False)
+    batch.step(np.zeros((1, 3, 2)), False, rows=np.array([0]))  # the bound row alone steps
+    World(env.scenario, env.robot, env.physics, batch=(batch, 1))
+    batch.step(np.zeros((2, 3, 2)), False)

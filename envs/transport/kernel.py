@@ -497,6 +497,8 @@ class PhysicsBatch:
         self.timing: tuple[int, float] | None = None
         """(substeps, substep dt [s]), shared by every world of the batch."""
         self.all_rows = np.arange(n, dtype=np.int64)
+        self._unbound = self.n
+        """Rows no world was ever bound to (their zero addresses must never reach the kernel)."""
 
     def bind(self, k: int, world) -> None:
         """Make ``world`` row k (its previous world, if any, is dropped): copies its handles and
@@ -507,7 +509,9 @@ class PhysicsBatch:
         elif timing != self.timing:
             raise ValueError(f"every world of a batch steps alike: (substeps, dt) {timing} != {self.timing}")
         old = self.worlds[k]
-        if old is not None and old is not world:
+        if old is None:
+            self._unbound -= 1
+        elif old is not world:
             old.detach()
         self.worlds[k] = world
         self.consts[k] = world.constants
@@ -525,6 +529,8 @@ class PhysicsBatch:
         float64, row j for world rows[j] (see ``World.step`` for the meaning); then ``out`` holds
         their new states."""
         rows = self.all_rows if rows is None else rows
+        if self._unbound and any(self.worlds[k] is None for k in np.asarray(rows).tolist()):
+            raise RuntimeError("a world of the batch has not been built yet: reset its env first")
         substeps, dt = self.timing
         if self.kernel == "numba":
             numba_batch()(self.ptrs, self.consts, self.integ, self.budget, self.touches,
