@@ -1,0 +1,47 @@
+"""The hard suite of hand-written scenarios (experiments/scenarios/hard/, issue 15): every file
+loads, the config runs every one of them, and its committed results match a re-run of one."""
+
+from __future__ import annotations
+
+import csv
+import pathlib
+
+import pytest
+import yaml
+
+from controllers.expert import ExpertPolicy
+from controllers.rollout import rollout
+from envs import transport_v1
+from envs.transport.params import PAPER_ROBOT
+from envs.transport.scenario import load_scenario
+from experiments.config import load_config
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+SUITE = sorted((ROOT / "experiments" / "scenarios" / "hard").glob("*.yaml"))
+CONFIG = ROOT / "experiments" / "configs" / "hard_suite.yaml"
+
+
+def test_the_suite_has_24_valid_scenarios_each_saying_what_it_tests():
+    assert len(SUITE) == 24
+    for path in SUITE:
+        assert path.read_text().startswith("# Hard suite (issue 15): ")
+        scenario = load_scenario(path, robot_radius=PAPER_ROBOT.radius)  # raises naming the problem
+        assert scenario.name == path.stem and yaml.safe_load(path.read_text())["name"] == path.stem
+    kinds = {load_scenario(p, robot_radius=PAPER_ROBOT.radius).kind for p in SUITE}
+    assert {"convex", "concave"} <= kinds
+
+
+def test_the_config_evaluates_every_scenario_of_the_suite():
+    experiment = load_config(CONFIG)
+    assert sorted(s.label for s in experiment.scenarios) == sorted(p.stem for p in SUITE)
+
+
+@pytest.mark.slow
+def test_a_committed_result_reproduces():
+    """The expert on bar_broadside (one of the suite's successes) gives the committed episode."""
+    with open(ROOT / "docs" / "results" / "hard_suite" / "episodes.csv", newline="") as f:
+        committed = {r["unit"]: r for r in csv.DictReader(f)}
+    row = committed["expert-bar_broadside"]
+    env = transport_v1.parallel_env(scenario=str(ROOT / "experiments" / "scenarios" / "hard" / "bar_broadside.yaml"))
+    run = rollout(env, ExpertPolicy(env), seed=0)
+    assert run.success == (row["success"] == "True") and run.steps == int(row["steps"])
