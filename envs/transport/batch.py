@@ -3,7 +3,7 @@ and ``TransportVectorEnv`` (a batch of ``num_envs``) share.
 
 ``StepBatch`` holds ``n`` rows. Row k belongs to one ``TransportEnv`` (``attach``), which
 builds row k's world on each reset (its ``World`` is row k of the batch's
-``kernel.PhysicsBatch``) and then calls ``begin(k)``. ``step`` advances every row: actuation
+``kernel.PhysicsBatch``) and then calls ``begin(k, env)``. ``step`` advances every row: actuation
 noise, one kernel call for all worlds, then reward, episode end and observations computed
 over the rows at once. Every operation on a row is element-wise (or a reduction written out
 in a fixed order), so a row's numbers do not depend on how many rows the batch has: world k of
@@ -127,18 +127,18 @@ class StepBatch:
         """Row k's range-sensor geometry (``observation.RangeSensor``'s), padded to the batch's
         widest row with obstacles at ``FAR`` (circles of radius 0, segments of length 0)."""
         self.arena[k] = sensor.width, sensor.height
-        for name_c, name_r, centers, sizes, fill in (("circle_c", "circle_r", sensor.centers, sensor.radii, 0.0),
-                                                     ("seg_a", "seg_d", sensor.seg_a, sensor.seg_d, 0.0)):
+        for name_c, name_r, centers, sizes in (("circle_c", "circle_r", sensor.centers, sensor.radii),
+                                               ("seg_a", "seg_d", sensor.seg_a, sensor.seg_d)):
             a, b = getattr(self, name_c), getattr(self, name_r)
             m = len(centers)
             if m > a.shape[1]:  # widen every row
                 grow = m - a.shape[1]
                 a = np.concatenate([a, np.full((self.n, grow, 2), FAR)], axis=1)
-                b = np.concatenate([b, np.full((self.n, grow, *b.shape[2:]), fill)], axis=1)
+                b = np.concatenate([b, np.zeros((self.n, grow, *b.shape[2:]))], axis=1)
                 setattr(self, name_c, a)
                 setattr(self, name_r, b)
             a[k] = FAR
-            b[k] = fill
+            b[k] = 0.0
             a[k, :m] = centers
             b[k, :m] = sizes
         self.n_circles[k], self.n_segments[k] = len(sensor.radii), len(sensor.seg_a)
@@ -285,7 +285,7 @@ class StepBatch:
     def _ranges_numpy(self, rows: np.ndarray, poses: np.ndarray) -> np.ndarray:
         """Free range (m, 3, n_rays) [m] from each robot's body edge to the nearest wall or
         obstacle, clipped to [0, ray_range] (``observation.RangeSensor``'s geometry, over rows).
-        The NumPy form; the numba kernel's runs ``rays.numba_ranges`` (bitwise equal, tested)."""
+        The NumPy form; where the numba kernel runs, ``compiled.ranges`` (bitwise equal, tested)."""
         ang = poses[..., 2:3] + self.ray_offsets  # (m, 3, R)
         dx, dy = np.cos(ang), np.sin(ang)
         x, y = poses[..., 0:1], poses[..., 1:2]  # (m, 3, 1)

@@ -37,7 +37,7 @@ import numpy as np
 KERNELS = ("numba", "python", "public")
 """The substep backends, fastest first."""
 
-N_CONSTS = 16
+N_CONSTS = 15
 """Entries of a world's constants row (``world_constants``)."""
 
 MAX_NEWTON = 50
@@ -211,7 +211,7 @@ def world_constants(robot, firmware, physics, motor_scale: float, friction_limit
     b/r [-], tau_max [N m], 1/no_load_speed [s/rad], viscous [N m s/rad], motor_scale [-]); servo
     (kp and ki as wheel-torque gains for v and omega, set-point weight; gains from
     ``firmware``, the robot the servo was tuned for); friction (f_max [N], m_max [N m],
-    1/mass [1/kg], 1/moment [1/(kg m^2)]); one spare zero."""
+    1/mass [1/kg], 1/moment [1/(kg m^2)])."""
     kp = physics.velocity_servo_gain
     ki = kp / physics.velocity_servo_integral_time
     # Velocity servo: tau = A^-1 u = r [[m/2, I/2b], [m/2, -I/2b]] u, with the firmware's robot.
@@ -220,7 +220,7 @@ def world_constants(robot, firmware, physics, motor_scale: float, friction_limit
     return np.array([1.0 / robot.wheel_radius, robot.half_axle / robot.wheel_radius, robot.tau_max,
                      1.0 / robot.no_load_speed, robot.viscous_friction, motor_scale,
                      hv * kp, hw * kp, hv * ki, hw * ki, physics.velocity_servo_setpoint_weight,
-                     f_max, m_max, 1.0 / mass, 1.0 / moment, 0.0])
+                     f_max, m_max, 1.0 / mass, 1.0 / moment])
 
 
 # ---------------------------------------------------------------------- the public backend
@@ -471,8 +471,9 @@ class PhysicsBatch:
     """The kernel's arrays for ``n`` worlds (one pymunk Space each), stepped together.
 
     A ``World`` is bound to a row (``bind``) when it is built: its handles and constants are
-    copied into the row, and its mutable state (servo integrals, friction budget, contact
-    counts) lives in the row, as views. A world built alone gets a batch of one.
+    copied into the row, its servo integrals and friction budget live only in the row, and the
+    contact counts its callbacks keep are views of the row. A world built alone gets a batch of
+    one.
 
     Arrays (row k is world k): ``ptrs`` (n, 10) int64 addresses of the space, the three
     robots, the three traction rails, the object, the friction pivot and gear (numba backend
@@ -516,7 +517,7 @@ class PhysicsBatch:
         self.worlds[k] = world
         self.consts[k] = world.constants
         self.integ[k] = 0.0
-        self.budget[k] = world.constants[11], world.constants[12], 0.0
+        self.budget[k] = (*world.object_friction_limits, 0.0)  # the joints' limits as built; not slid
         self.touches[k] = 0
         self.hazards[k] = 0
         if self.kernel == "numba":
@@ -542,7 +543,7 @@ class PhysicsBatch:
             world = self.worlds[k]
             space, robots, rails, (obj, pivot, gear) = world.handles
             integ, budget = self.integ[k].tolist(), self.budget[k].tolist()
-            world_substeps(space, robots, rails, obj, pivot, gear, world.constants_list, integ, budget,
+            world_substeps(space, robots, rails, obj, pivot, gear, self.consts[k].tolist(), integ, budget,
                            self.touches[k], commands[j].tolist(), velocity_mode, substeps, dt)
             self.integ[k] = integ
             self.budget[k] = budget

@@ -18,7 +18,7 @@ from gymnasium import spaces
 from gymnasium.vector import AutoresetMode
 
 from .batch import StepBatch
-from .env import REWARD_INFO_KEYS, TransportEnv
+from .env import REAL_ACTION_KINDS, REWARD_INFO_KEYS, TransportEnv
 
 INFO_KEYS = ("is_success", *REWARD_INFO_KEYS, "contacts", "collisions")
 """The per-agent info keys of a step (the single env's)."""
@@ -221,7 +221,7 @@ class TransportVectorEnv:
         the agent and the world."""
         n = self.num_envs
         if isinstance(actions, np.ndarray):
-            if actions.dtype.kind not in "fiub":
+            if actions.dtype.kind not in REAL_ACTION_KINDS:
                 raise ValueError(f"actions array has dtype {actions.dtype} (int, float or bool expected)")
             if actions.shape != (n, 3, 2):
                 raise ValueError(f"actions array has shape {actions.shape}, expected (num_envs, 3, 2) = {(n, 3, 2)}")
@@ -238,7 +238,7 @@ class TransportVectorEnv:
                     a = np.asarray(actions[agent])
                 except (TypeError, ValueError) as exc:
                     raise ValueError(f"{agent}: actions are not a numeric array ({exc})") from None
-                if a.dtype.kind not in "fiub":
+                if a.dtype.kind not in REAL_ACTION_KINDS:
                     raise ValueError(f"{agent}: actions are not a numeric array of real numbers: dtype {a.dtype} "
                                      "(int, float or bool expected; str, bytes and complex are rejected)")
                 if a.shape != (n, 2):

@@ -161,8 +161,6 @@ class World:
         physics_batch, row = (kernels.PhysicsBatch(1, kernel), 0) if batch is None else batch
         self.kernel = physics_batch.kernel
         """The substep backend that steps this world (``envs.transport.kernel.KERNELS``)."""
-        self._hazards = np.zeros(2, dtype=np.int64)
-        self._object_touches = np.zeros(3, dtype=np.int64)
         space = pymunk.Space()
         space.gravity = (0.0, 0.0)
         space.iterations = physics.solver_iterations
@@ -176,8 +174,7 @@ class World:
         self._loop_constants()
         self._batch, self._row = physics_batch, row
         physics_batch.bind(row, self)
-        self._servo_integrals = physics_batch.integ[row]
-        self._friction_budget = physics_batch.budget[row]
+        # The state the contact callbacks keep lives in the batch row, which the kernel reads.
         self._object_touches = physics_batch.touches[row]
         self._hazards = physics_batch.hazards[row]
         self._rows = np.array([row], dtype=np.int64)
@@ -334,11 +331,10 @@ class World:
         self.space.on_collision(ROBOT, OBJECT, begin=object_begin, separate=object_separate)
 
     def detach(self) -> None:
-        """Leave the batch row (called when another world takes it): the world's state becomes
-        private copies, so that its contact callbacks (which Chipmunk may still fire, e.g. as
-        the old space is freed) never write into the new world's row; ``step`` then raises."""
-        self._servo_integrals = self._servo_integrals.copy()
-        self._friction_budget = self._friction_budget.copy()
+        """Leave the batch row (called when another world takes it): the contact counts its
+        callbacks keep become private copies, so that those callbacks (which Chipmunk may still
+        fire, e.g. as the old space is freed) never write into the new world's row; ``step``
+        then raises."""
         self._object_touches = self._object_touches.copy()
         self._hazards = self._hazards.copy()
 
@@ -391,7 +387,6 @@ class World:
         body = self.object_body
         self.constants = kernels.world_constants(self.robot, self.firmware, self.physics, self.motor_scale,
                                                  self.object_friction_limits, body.mass, body.moment)
-        self.constants_list = self.constants.tolist()
 
     # ------------------------------------------------------------------ reading
     def robot_state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
