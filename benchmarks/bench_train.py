@@ -23,7 +23,10 @@ CASES = (("ppo", "central", "transport"), ("ppo", "shared", "transport"), ("ppo"
          ("ppo", "shared", "track"), ("sac", "central", "transport"), ("td3", "central", "transport"))
 
 
-def measure(algo: str, wrapper: str, task: str, steps: int, scenario: str) -> dict:
+def measure(algo: str, wrapper: str, task: str, steps: int, scenario: str, n_envs: int | None = None,
+            n_steps: int | None = None) -> dict:
+    """``learn``'s fps for one case; ``n_envs`` and PPO's ``n_steps`` override the built-in
+    hyperparameters where given."""
     import numpy as np
     import torch
 
@@ -31,6 +34,10 @@ def measure(algo: str, wrapper: str, task: str, steps: int, scenario: str) -> di
 
     torch.set_num_threads(1)
     hp = load_hyperparams(algo, task, wrapper)
+    if n_envs is not None:
+        hp["n_envs"] = n_envs
+    if n_steps is not None:
+        hp["model"]["n_steps"] = n_steps
     cfg = TrainConfig(algo, task, scenario, steps, 0, wrapper, "torque", hp)
     env = make_vec_env(cfg, hp["n_envs"], 0, None)
     env.reset()
@@ -41,7 +48,8 @@ def measure(algo: str, wrapper: str, task: str, steps: int, scenario: str) -> di
     seconds = time.perf_counter() - tic
     env.close()
     fps = model.num_timesteps / seconds
-    return {"algo": algo, "wrapper": wrapper, "task": task, "timesteps": int(model.num_timesteps), "seconds": seconds,
+    return {"algo": algo, "wrapper": wrapper, "task": task, "n_envs": hp["n_envs"], "vec_env": type(env.unwrapped).__name__,
+            "n_steps": hp["model"].get("n_steps"), "timesteps": int(model.num_timesteps), "seconds": seconds,
             "fps": fps, "game_steps_per_s": fps / 3 if wrapper == "shared" else fps}
 
 

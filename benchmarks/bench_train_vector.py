@@ -27,25 +27,14 @@ import pathlib
 import sys
 import time
 
+from benchmarks.bench_train import measure
+
 
 def learn_fps(n_envs: int, steps: int, rollout: int, scenario: str) -> dict:
-    import torch
-
-    from baselines.train import TrainConfig, _new_model, load_hyperparams, make_vec_env
-
-    torch.set_num_threads(1)
-    hp = load_hyperparams("ppo", "transport", "central")
-    hp["model"]["n_steps"] = max(rollout // n_envs, 1)
-    cfg = TrainConfig("ppo", "transport", scenario, steps, 0, "central", "torque", hp)
-    env = make_vec_env(cfg, n_envs, 0, None)
-    model = _new_model(cfg, hp, env)
-    tic = time.perf_counter()
-    model.learn(total_timesteps=steps)
-    seconds = time.perf_counter() - tic
-    env.close()
-    return {"case": "ppo_learn", "n_envs": n_envs, "vec_env": type(env.unwrapped).__name__,
-            "n_steps": hp["model"]["n_steps"], "timesteps": int(model.num_timesteps), "seconds": seconds,
-            "fps": model.num_timesteps / seconds}
+    """PPO ``learn`` fps on the centralized ``transport`` task with ``n_envs`` games, each
+    update collecting ``rollout`` timesteps (``bench_train.measure``)."""
+    r = measure("ppo", "central", "transport", steps, scenario, n_envs=n_envs, n_steps=max(rollout // n_envs, 1))
+    return {"case": "ppo_learn", **{key: r[key] for key in ("n_envs", "vec_env", "n_steps", "timesteps", "seconds", "fps")}}
 
 
 def env_steps_per_s(task: str, worlds: int, steps: int, scenario: str) -> dict:
