@@ -7,6 +7,7 @@ import pytest
 
 from envs import transport_v1
 from envs.transport.env import TransportEnv
+from envs.transport.families import PushScenarioParams
 from envs.transport.generator import DEFAULT_RANDOM_PARAMS, RandomScenarioParams
 from tests.conftest import open_scenario
 
@@ -93,10 +94,17 @@ def test_invalid_scenario_raises_at_construction():
 
 
 def test_generator_params_are_checked_and_need_the_random_scenario():
-    with pytest.raises(TypeError, match="generator must be a RandomScenarioParams or None, got dict"):
+    with pytest.raises(TypeError, match="generator for scenario 'random' must be a RandomScenarioParams or None, "
+                                        "got dict"):
         transport_v1.parallel_env(scenario="random", generator={"max_obstacles": 0})
+    # Each family takes its own params type.
+    with pytest.raises(TypeError, match="generator for scenario 'push' must be a PushScenarioParams or None, "
+                                        "got RandomScenarioParams"):
+        transport_v1.parallel_env(scenario="push", generator=RandomScenarioParams())
+    with pytest.raises(TypeError, match="generator for scenario 'random' must be a RandomScenarioParams"):
+        transport_v1.parallel_env(scenario="random", generator=PushScenarioParams())
     # Given with a fixed scenario they would be silently unused: an error instead.
-    with pytest.raises(ValueError, match="generator params apply only to scenario='random'.*'paper_convex'"):
+    with pytest.raises(ValueError, match="generator params apply only to a scenario family.*'paper_convex'"):
         transport_v1.parallel_env(scenario="paper_convex", generator=RandomScenarioParams())
     with pytest.raises(ValueError, match="generator params apply only.*a dict"):
         transport_v1.parallel_env(scenario=open_scenario(), generator=DEFAULT_RANDOM_PARAMS)

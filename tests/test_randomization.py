@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from envs import transport_v1
+from envs.transport.env import RewardWeights
 from envs.transport.generator import random_scenario
 from envs.transport.params import GRAVITY, PAPER_ROBOT
 from envs.transport.randomization import (
@@ -336,7 +337,7 @@ def test_actuation_noise_perturbs_the_motion_reproducibly():
     env = transport_v1.parallel_env(scenario="paper_convex", randomization=noisy)
     env.reset(seed=3)
     _, _, _, _, infos = env.step({a: np.full(2, 0.5) for a in env.agents})
-    assert infos["robot_0"]["reward_effort"] == pytest.approx(-0.01 * 3 * 0.5 / 3.0)
+    assert infos["robot_0"]["reward_effort"] == pytest.approx(-RewardWeights().effort * 3 * 0.5 / 3.0)
 
 
 def test_observation_noise_spares_the_role_and_time_and_stays_in_the_box():

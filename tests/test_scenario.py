@@ -90,10 +90,11 @@ def test_paper_concave_keeps_its_two_obstacles():
     assert centres == [(0.7, 2.6), (0.7, 3.5)]
 
 
-def test_random_is_not_loadable():
-    assert "random" in BUILTIN_NAMES
-    with pytest.raises(ValueError, match="random_scenario"):
-        load_scenario("random", robot_radius=R)
+@pytest.mark.parametrize("family", ["random", "push", "push_turn"])
+def test_families_are_not_loadable(family):
+    assert family in BUILTIN_NAMES
+    with pytest.raises(ValueError, match=f"scenario '{family}' is a family.*draw_scenario\\('{family}'"):
+        load_scenario(family, robot_radius=R)
 
 
 def test_missing_file_names_the_path(tmp_path):
@@ -703,7 +704,8 @@ def test_resolver_names_paths_and_seed_ranges(tmp_path):
 
 
 @pytest.mark.parametrize("entry,field,message", [
-    ("paper_round", "", "'paper_round' is neither a built-in (paper_convex, paper_concave, random) nor a file"),
+    ("paper_round", "", "'paper_round' is neither a built-in (paper_convex, paper_concave, random, push, "
+                           "push_turn, approach) nor a file"),
     ({"name": "random", "seeds": [2, 2]}, "seeds", "0 <= start < stop"),
     ({"name": "random", "seeds": [0]}, "seeds", "must be [start, stop]"),
     ({"name": "random", "seeds": [0, 1.5]}, "seeds", "of integers"),

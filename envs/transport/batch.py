@@ -13,13 +13,16 @@ Per-row arrays (leading axis n): robot poses ``poses`` (n, 3, 3) [x, y, theta], 
 ``cos``/``sin`` (n, 3), forward speed ``v``, lateral speed ``lateral`` [m/s] and yaw rate
 ``w`` [rad/s] (n, 3); the object's pose ``obj_pose`` (n, 3) and velocity ``obj_vel`` (n, 3);
 the object's boundary points ``shape_world`` (n, K, 2); ``goal`` (n, 2), ``tolerance`` (n,),
-``steps`` (n,) and the last ``distance`` (n,) of the centroid to the goal [m].
+``steps`` (n,) and the last ``distance`` (n,) [m]: the progress reward's potential, the
+centroid's distance to the goal, or in a gathering episode (``families.GATHER_FAMILIES``:
+``approach``, flagged in ``gather``) the mean gap between the robots' discs and the object.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from .families import APPROACH_TOLERANCE, GATHER_FAMILIES
 from .kernel import PhysicsBatch
 from .observation import perimeter_points
 from .compiled import compiled
@@ -76,6 +79,10 @@ class StepBatch:
         self.tolerance = np.zeros(n)
         self.steps = np.zeros(n, dtype=np.int64)
         self.distance = np.zeros(n)
+        self.gather = np.zeros(n, dtype=bool)
+        self.gather_ring = np.zeros((n, 0, 2))
+        """Row k's object corners about its centre [m] (a closed ring, padded with its first
+        corner), for gathering rows only."""
         self.actuation_noise = np.zeros(n)
         self.observation_noise = np.zeros(n)
         self.arena = np.ones((n, 2))
@@ -119,9 +126,39 @@ class StepBatch:
         self.observation_noise[k] = env._truth.observation_noise_std
         self.noise_rngs[k] = env._noise_rng
         self._set_obstacles(k, env._sensor)
+        self.gather[k] = env.episode_family in GATHER_FAMILIES
+        if self.gather[k]:
+            self._set_ring(k, np.asarray(env.world.object_local_vertices, dtype=float))
         rows = np.array([k], dtype=np.int64)
         self._derive(rows)
         self.distance[k] = self._distances(rows)[0]
+        if self.gather[k]:
+            self.distance[k] = self._gaps(rows)[0].mean()
+
+    def _set_ring(self, k: int, corners: np.ndarray) -> None:
+        ring = np.vstack([corners, corners[:1]])
+        if len(ring) > self.gather_ring.shape[1]:  # widen every row, padding with its first corner
+            old = self.gather_ring
+            grown = np.repeat(old[:, :1] if old.shape[1] else np.zeros((self.n, 1, 2)), len(ring), axis=1)
+            grown[:, :old.shape[1]] = old
+            self.gather_ring = grown
+        self.gather_ring[k] = ring[0]
+        self.gather_ring[k, :len(ring)] = ring
+
+    def _gaps(self, rows: np.ndarray) -> np.ndarray:
+        """(len(rows), 3) gaps [m] between each robot's disc and the object's outline (rows
+        with a ``gather_ring``): the least point-to-edge distance of the robot's centre, minus R."""
+        ring = self.gather_ring[rows]
+        pose = self.obj_pose[rows]
+        c, s = np.cos(pose[:, 2])[:, None], np.sin(pose[:, 2])[:, None]
+        a = np.stack([ring[..., 0] * c - ring[..., 1] * s + pose[:, 0:1],
+                      ring[..., 0] * s + ring[..., 1] * c + pose[:, 1:2]], axis=-1)[:, None]  # (m, 1, E+1, 2)
+        start, edge = a[:, :, :-1], a[:, :, 1:] - a[:, :, :-1]
+        p = self.poses[rows, :, None, :2]  # (m, 3, 1, 2)
+        length2 = np.sum(edge * edge, axis=-1)
+        t = np.clip(np.sum((p - start) * edge, axis=-1) / np.where(length2 > 0, length2, 1.0), 0.0, 1.0)
+        nearest = start + t[..., None] * edge
+        return np.min(np.hypot(*(p - nearest).transpose(3, 0, 1, 2)), axis=-1) - self.radius
 
     def _set_obstacles(self, k: int, sensor) -> None:
         """Row k's range-sensor geometry (``observation.RangeSensor``'s), padded to the batch's
@@ -162,10 +199,15 @@ class StepBatch:
         self._derive(rows)
         distance = self._distances(rows)
         success = distance <= self.tolerance
+        if self.gather.any():
+            gathering = np.flatnonzero(self.gather)
+            gaps = self._gaps(gathering)
+            distance[gathering] = gaps.mean(axis=1)
+            success[gathering] = np.all(gaps <= APPROACH_TOLERANCE, axis=1)
         w = self.reward
         q = command * command
         effort_sum = q[:, 0, 0] + q[:, 0, 1] + q[:, 1, 0] + q[:, 1, 1] + q[:, 2, 0] + q[:, 2, 1]
-        contacts = self.physics.hazards[:, 0].copy()
+        contacts = self.body_contacts()
         progress = w.progress * (self.distance - distance)
         bonus = np.where(success, w.success, 0.0)
         contact = -w.contact * contacts
@@ -179,6 +221,14 @@ class StepBatch:
         return self.observations(), total, success, truncated, infos
 
     # ------------------------------------------------------------------ reading
+    def body_contacts(self, k: int | None = None):
+        """Bodies (robots and object, 0-4) touching an obstacle or wall now: an (n,) int64
+        array, or row ``k``'s count as an int."""
+        h = self.physics.hazards if k is None else self.physics.hazards[k:k + 1]
+        counts = (h[:, 2] > 0).astype(np.int64) + (h[:, 3] > 0) + (h[:, 4] > 0) + (h[:, 5] > 0)
+        return counts if k is None else int(counts[0])
+
+
     def _derive(self, rows: np.ndarray) -> None:
         """The rows' poses, speeds and boundary points from the kernel's state (``physics.out``)."""
         if self._compiled is not None:

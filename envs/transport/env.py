@@ -16,7 +16,8 @@ from .angles import wrap_angle
 from .batch import StepBatch
 from .observation import ObservationParams, RangeSensor, agent_layout, state_layout
 from .params import PAPER_ROBOT, RobotParams
-from .generator import DEFAULT_RANDOM_PARAMS, RandomScenarioParams, random_scenario
+from . import families
+from .generator import RandomScenarioParams
 from .randomization import (
     Randomization,
     derived_generator,
@@ -48,10 +49,14 @@ class RewardWeights:
     success: float = 10.0
     """Once, on the step the object reaches the goal."""
     contact: float = 0.1
-    """Per step, per (robot or object) x (obstacle or wall) pymunk shape pair in contact at the
-    end of the step (a concave object's pieces and a corner's two walls count apart)."""
-    effort: float = 0.01
-    """Per step, times the mean over robots of |action|^2 (actions in [-1, 1]^2, so at most 2)."""
+    """Per step, per body (each robot, the object) touching an obstacle or a wall at the end of
+    the step: 0 to 4 bodies, however many shapes touch (a concave object's convex pieces, a
+    decomposed obstacle's parts or a corner's two walls count once)."""
+    effort: float = 0.001
+    """Per step, times the mean over robots of |action|^2 (actions in [-1, 1]^2, so at most 2).
+    Small against progress: full forward for a whole 600-step ``push`` episode costs at most
+    1.2 in torque mode, while the push's progress pays 10-20; at 0.01 (v1 before the task
+    tiers) it cost as much as the push paid, and a policy learned to stand still."""
 
     def __post_init__(self) -> None:
         for field in dataclasses.fields(self):
@@ -68,8 +73,8 @@ REWARD_INFO_KEYS = tuple(f"reward_{term}" for term in (*REWARD_TERMS, "total"))
 """The info keys of the signed reward terms and their sum (``reward_total``, the step's reward):
 ``reward_progress``, ``reward_success``, ``reward_contact``, ``reward_effort``, ``reward_total``."""
 
-DEFAULT_MAX_CYCLES = 4000
-"""400 s at dt = 0.1 s. A careful expert at the paper's 0.08 m/s limit, cruising at 0.8 of it
+DEFAULT_MAX_CYCLES = families.DEFAULT_MAX_CYCLES["random"]
+"""The episode length of fixed scenarios and of the ``random`` family: 400 s at dt = 0.1 s. A careful expert at the paper's 0.08 m/s limit, cruising at 0.8 of it
 (0.064 m/s), covers 6.4 m per 100 s: the longest random-scenario approach plus transport in a
 6 m x 6 m arena is about 2 x 8 m, i.e. about 250 s plus in-place turns (0.62 rad/s) and
 re-forming. 400 s leaves a 1.5x margin; the paper's own run took 99 s."""
@@ -150,8 +155,8 @@ class TransportEnv(ParallelEnv, EzPickle):
     Every entry is a flat number or bool (no nested dicts or strings, so TorchRL's
     ``PettingZooWrapper`` and other array-based wrappers can stack them):
     ``infos[a]`` holds ``is_success`` (bool), ``collisions`` (int: new contacts with obstacles
-    or walls since reset, per shape pair), ``contacts`` (int: shape pairs touching obstacles or
-    walls now) and the reward's signed terms ``reward_progress``, ``reward_success``,
+    or walls since reset, per shape pair), ``contacts`` (int: bodies, robots and the object,
+    touching obstacles or walls now, 0-4: what the contact penalty counts) and the reward's signed terms ``reward_progress``, ``reward_success``,
     ``reward_contact``, ``reward_effort`` and ``reward_total`` (floats, ``REWARD_INFO_KEYS``).
     ``reset()`` gives the same keys, with the terms zero.
 
@@ -254,12 +259,12 @@ class TransportEnv(ParallelEnv, EzPickle):
         scenario: str | os.PathLike | dict | Scenario = "paper_concave",
         action_mode: str = "torque",
         render_mode: str | None = None,
-        max_cycles: int = DEFAULT_MAX_CYCLES,
+        max_cycles: int | None = None,
         robot: RobotParams = PAPER_ROBOT,
         physics: PhysicsParams = PhysicsParams(),
         observation: ObservationParams = ObservationParams(),
         reward: RewardWeights = RewardWeights(),
-        generator: RandomScenarioParams | None = None,
+        generator: RandomScenarioParams | families.PushScenarioParams | None = None,
         randomization: str | Randomization | None = None,
         _batch: tuple | None = None,
     ):
@@ -270,6 +275,11 @@ class TransportEnv(ParallelEnv, EzPickle):
             raise ValueError(f"action_mode must be one of {ACTION_MODES}, got {action_mode!r}")
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, got {render_mode!r}")
+        self.family = scenario if isinstance(scenario, str) and scenario in families.DEFAULT_PARAMS else None
+        """The scenario family drawn on every reset (``envs.transport.families``), or None for a
+        fixed scenario."""
+        if max_cycles is None:
+            max_cycles = families.DEFAULT_MAX_CYCLES.get(self.family, DEFAULT_MAX_CYCLES)
         if isinstance(max_cycles, bool) or not (isinstance(max_cycles, (int, np.integer)) and max_cycles >= 1):
             raise ValueError(f"max_cycles must be a positive integer, got {max_cycles!r}")
         for name, value, cls in (("robot", robot, RobotParams), ("physics", physics, PhysicsParams),
@@ -284,16 +294,18 @@ class TransportEnv(ParallelEnv, EzPickle):
         self.obs_params = observation
         self.reward_weights = reward
         self.scenario_spec = scenario
-        self.random_scenarios = isinstance(scenario, str) and scenario == "random"
-        if generator is not None and not isinstance(generator, RandomScenarioParams):
-            raise TypeError(f"generator must be a RandomScenarioParams or None, got {type(generator).__name__}")
+        self.random_scenarios = self.family is not None
+        """Whether every reset draws a new scenario (a family)."""
         if generator is not None and not self.random_scenarios:
             label = repr(scenario) if isinstance(scenario, (str, os.PathLike)) else f"a {type(scenario).__name__}"
-            raise ValueError(f"generator params apply only to scenario='random'; scenario {label} is fixed "
-                             "and draws nothing: drop generator= or pass scenario='random'")
-        self.generator_params = generator if generator is not None else DEFAULT_RANDOM_PARAMS
-        """The random generator's params (``DEFAULT_RANDOM_PARAMS`` unless given); used only for
-        ``scenario="random"``."""
+            raise ValueError(f"generator params apply only to a scenario family {families.FAMILY_NAMES}; "
+                             f"scenario {label} is fixed and draws nothing: drop generator= or pass a family")
+        if generator is not None and not isinstance(generator, families.PARAMS_TYPES[self.family]):
+            raise TypeError(f"generator for scenario {self.family!r} must be a "
+                            f"{families.PARAMS_TYPES[self.family].__name__} or None, got {type(generator).__name__}")
+        self.generator_params = families.DEFAULT_PARAMS.get(self.family) if generator is None else generator
+        """The family's params (``families.DEFAULT_PARAMS[family]`` unless given; None for a
+        fixed scenario)."""
         self.randomization = resolve_randomization(randomization)
         """The domain randomization ranges (a ``Randomization``, the preset's for a name), or
         None when off."""
@@ -326,6 +338,7 @@ class TransportEnv(ParallelEnv, EzPickle):
         """Lines the render overlays under the time, ``{label: text}`` (e.g. ``{"phase":
         "transport"}``): set by the caller, since the env knows no policy
         (``controllers.rollout.RenderText`` sets a policy's phase)."""
+        self.episode_family: str | None = None
         self._np_random = None
         self._needs_reset = True
 
@@ -347,19 +360,33 @@ class TransportEnv(ParallelEnv, EzPickle):
 
     # ------------------------------------------------------------------ reset / step
     def reset(self, seed: int | None = None, options: dict | None = None):
+        """Start an episode: seed the generators (``seed``), then build the scenario: the env's
+        (a family draws a new one), or ``options["scenario"]`` for this episode only (see
+        ``_scenario_option``). Bad options raise before anything changes."""
+        request = self._scenario_option(options)
         if seed is not None:
             self._np_random, _ = seeding.np_random(seed)
             if self.randomization is not None:
                 self._randomization_rng = randomization_generator(seed)
         if self.randomization is not None and self._randomization_rng is None:  # never seeded
             self._randomization_rng = derived_generator(self.np_random)
-        scenario = random_scenario(self.np_random, robot_radius=self.robot.radius, params=self.generator_params) \
-            if self.random_scenarios else self._fixed_scenario
+        override = request if isinstance(request, Scenario) or request is None else \
+            families.draw_scenario(request, self.np_random, robot_radius=self.robot.radius)
+        if override is not None:
+            scenario = override
+        elif self.random_scenarios:
+            scenario = families.draw_scenario(self.family, self.np_random, robot_radius=self.robot.radius,
+                                              params=self.generator_params)
+        else:
+            scenario = self._fixed_scenario
         self.scenario = scenario
+        self.episode_family = request if isinstance(request, str) else None if override is not None else self.family
+        """The family this episode was drawn from (``envs.transport.families``), None for a fixed scenario."""
         truth = nominal_physics(scenario, self.robot)
         # A fixed scenario's object is the same on every reset (randomization scales its mass
         # and friction, not its shape): its support radius is computed once.
-        known = {"object_support_radius": self._fixed_support} if not self.random_scenarios else {}
+        cached = not self.random_scenarios and override is None
+        known = {"object_support_radius": self._fixed_support} if cached else {}
         slot = (self._batch.physics, self._row)
         if self.randomization is None:
             self.world = World(scenario, self.robot, self.physics, batch=slot, **known)
@@ -368,7 +395,7 @@ class TransportEnv(ParallelEnv, EzPickle):
             self._noise_rng = np.random.default_rng(int(self._randomization_rng.integers(2**63)))
             self.world = World(truth.scenario(scenario), truth.robot(self.robot), self.physics,
                                motor_scale=truth.motor_scale, firmware=self.robot, batch=slot, **known)
-        if not self.random_scenarios:
+        if cached:
             self._fixed_support = self.world.object_support_radius
         self._truth = truth
         self._truth_dict = truth.as_dict()
@@ -381,9 +408,30 @@ class TransportEnv(ParallelEnv, EzPickle):
             self._renderer.reset(self)
         observations = self._split(self._batch.observations(self._rows)[0])
         zero = dict.fromkeys(REWARD_INFO_KEYS, 0.0)
-        infos = {a: {"is_success": False, **zero, "contacts": len(self.world.contact_pairs),
+        infos = {a: {"is_success": False, **zero, "contacts": self._batch.body_contacts(self._row),
                      "collisions": 0} for a in self.agents}
         return observations, infos
+
+    RESET_OPTIONS = ("scenario",)
+    """The keys ``reset(options=...)`` takes."""
+
+    def _scenario_option(self, options) -> Scenario | str | None:
+        """What ``reset(options={"scenario": spec})`` asks for, this episode only: a family
+        name (returned as is: ``reset`` draws from that family, with its default params, from
+        the env's ``np_random``), or any other spec (a fixed built-in name, a YAML path, a
+        dict, a ``Scenario``) loaded and validated as the ``scenario`` argument is. None
+        without the option. Non-mapping options and invalid scenarios raise; other keys are
+        not read (Gymnasium's convention: PettingZoo's API test passes options of its own)."""
+        if options is None:
+            return None
+        if not isinstance(options, Mapping):
+            raise TypeError(f"reset options must be a dict, got {type(options).__name__}")
+        spec = options.get("scenario")
+        if spec is None:
+            return None
+        if isinstance(spec, str) and spec in families.DEFAULT_PARAMS:
+            return spec
+        return load_scenario(spec, robot_radius=self.robot.radius)
 
     def step(self, actions: Mapping):
         """Apply one joint action (one physics advance of ``control_dt`` for all robots).

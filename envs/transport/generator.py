@@ -209,6 +209,22 @@ def _place(template: np.ndarray, rng: np.random.Generator, size: float) -> np.nd
     return local * (0.5 * size / geometry.circumradius(local, (0.0, 0.0)))
 
 
+def draw_object(rng: np.random.Generator, params: RandomScenarioParams) -> tuple[str, np.ndarray, float]:
+    """The object of a draw from ``rng``: its kind (uniform over ``params.kinds``), its corners
+    (n, 2) [m] about its centroid (at the origin), rotated at random, and its size across
+    (twice its circumradius) [m], uniform in ``params.object_size`` (from
+    ``params.concave_min_size`` for a concave kind)."""
+    kind = params.kinds[int(rng.integers(len(params.kinds)))]
+    if kind == "convex":
+        corners = int(rng.integers(params.convex_corners[0], params.convex_corners[1] + 1))
+        template = _convex_template(rng, corners)
+    else:
+        template = _concave_template(rng, kind)
+    low = params.object_size[0] if kind == "convex" else max(params.object_size[0], params.concave_min_size)
+    size = float(rng.uniform(low, params.object_size[1]))
+    return kind, _place(template, rng, size), size
+
+
 def _draw_corridor(rng: np.random.Generator, p: RandomScenarioParams,
                    clearance: float) -> np.ndarray:
     """A polyline from start to goal (2 or 3 points) whose every point is ``clearance`` from
@@ -362,15 +378,7 @@ def random_scenario(rng: np.random.Generator, *, robot_radius: float,
         )
     reason = ""
     for _ in range(params.max_tries):
-        kind = params.kinds[int(rng.integers(len(params.kinds)))]
-        if kind == "convex":
-            corners = int(rng.integers(params.convex_corners[0], params.convex_corners[1] + 1))
-            template = _convex_template(rng, corners)
-        else:
-            template = _concave_template(rng, kind)
-        low = params.object_size[0] if kind == "convex" else max(params.object_size[0], params.concave_min_size)
-        size = rng.uniform(low, params.object_size[1])
-        local = _place(template, rng, size)
+        kind, local, size = draw_object(rng, params)
         footprint = 0.5 * size + 2 * R + params.margin  # rho
         clearance = footprint + params.margin
         try:

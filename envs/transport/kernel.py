@@ -467,6 +467,11 @@ def resolve_kernel(kernel: str = "auto") -> str:
     return kernel
 
 
+HAZARD_BODIES = 4
+"""Bodies whose contacts with obstacles and walls ``PhysicsBatch.hazards`` counts apart: the
+three robots and the object."""
+
+
 class PhysicsBatch:
     """The kernel's arrays for ``n`` worlds (one pymunk Space each), stepped together.
 
@@ -479,8 +484,9 @@ class PhysicsBatch:
     robots, the three traction rails, the object, the friction pivot and gear (numba backend
     only); ``consts`` (n, ``N_CONSTS``); ``integ`` (n, 3, 2) servo integrals; ``budget`` (n, 3)
     friction limits and slid flag; ``touches`` (n, 3) robot-object contact counts; ``hazards``
-    (n, 2) (robot or object) x (obstacle or wall) shape pairs in contact now, and new such
-    contacts since the world was built; ``out`` (n, 4, 6) the state after the last step: rows
+    (n, 6) (robot or object) x (obstacle or wall) shape pairs in contact now, new such
+    contacts since the world was built, then the pairs in contact now of robots 0-2 and of the
+    object (``HAZARD_BODIES``); ``out`` (n, 4, 6) the state after the last step: rows
     robots 0-2 and the object, columns x [m], y [m], angle [rad], vx, vy [m/s], omega [rad/s].
     """
 
@@ -492,7 +498,7 @@ class PhysicsBatch:
         self.integ = np.zeros((n, 3, 2))
         self.budget = np.zeros((n, 3))
         self.touches = np.zeros((n, 3), dtype=np.int64)
-        self.hazards = np.zeros((n, 2), dtype=np.int64)
+        self.hazards = np.zeros((n, 2 + HAZARD_BODIES), dtype=np.int64)
         self.out = np.zeros((n, 4, 6))
         self.worlds: list = [None] * n
         self.timing: tuple[int, float] | None = None

@@ -263,11 +263,11 @@ def load_scenario(spec, *, robot_radius: float) -> Scenario:
         return _validated(robot_radius, **dict(fields, corridor=spec.corridor or None))
     if isinstance(spec, dict):
         return _scenario_from_dict(spec, robot_radius, default_name="custom")
-    if isinstance(spec, str) and spec == "random":
+    if isinstance(spec, str) and spec in FAMILY_NAMES:
         raise ValueError(
-            "scenario 'random' is drawn, not loaded: call envs.transport.generator."
-            "random_scenario(rng, robot_radius=...) or pass scenario='random' to the env and "
-            "seed its reset()"
+            f"scenario {spec!r} is a family, drawn, not loaded: call envs.transport.families."
+            f"draw_scenario({spec!r}, rng, robot_radius=...) or pass scenario={spec!r} to the env "
+            "and seed its reset()"
         )
     if isinstance(spec, str) and spec in BUILTIN_NAMES:
         resource = importlib.resources.files("envs.transport") / "scenarios" / f"{spec}.yaml"
@@ -607,4 +607,6 @@ def _fmt(bounds) -> str:
     return "(" + ", ".join(f"{b:.4g}" for b in bounds) + ")"
 
 
-BUILTIN_NAMES = ("paper_convex", "paper_concave", "random")
+FAMILY_NAMES = ("random", "push", "push_turn", "approach")
+"""Built-in names that draw a new scenario on every reset (``envs.transport.families``)."""
+BUILTIN_NAMES = ("paper_convex", "paper_concave", *FAMILY_NAMES)

@@ -5,12 +5,12 @@
 A spec is one of
 
 * a built-in name, ``BUILTIN_NAMES``: ``paper_convex``, ``paper_concave`` (fixed scenarios
-  shipped as ``envs/transport/scenarios/<name>.yaml``) or ``random`` (a family: a new scenario
-  drawn from every reset seed, ``envs.transport.generator``);
+  shipped as ``envs/transport/scenarios/<name>.yaml``) or a family, ``random``, ``push``,
+  ``push_turn`` (a new scenario drawn from every reset seed, ``envs.transport.families``);
 * a path to a scenario YAML file (the schema of ``envs.transport.scenario``), relative to
   ``base`` when one is given (an experiment config's folder), else to the working directory;
 * a mapping ``{name: NAME_OR_PATH, seeds: [start, stop]}``: either of the above with the reset
-  seeds start, start + 1, ..., stop - 1 of its episodes (stop excluded). For the ``random``
+  seeds start, start + 1, ..., stop - 1 of its episodes (stop excluded). For a
   family these are the scenarios drawn; for a fixed scenario, the episodes' reset seeds.
 
 ``resolve_scenario`` checks the spec before any work starts: an unknown name or a missing file
@@ -27,10 +27,10 @@ import pathlib
 from typing import Any, Optional
 
 from .params import PAPER_ROBOT
-from .scenario import BUILTIN_NAMES, load_scenario
+from .scenario import BUILTIN_NAMES, FAMILY_NAMES, load_scenario
 
-FAMILIES = ("random",)
-"""Built-in names that draw a new scenario from each reset seed (``envs.transport.generator``)."""
+FAMILIES = FAMILY_NAMES
+"""Built-in names that draw a new scenario from each reset seed (``envs.transport.families``)."""
 SPEC_KEYS = ("name", "seeds")
 """The keys of a spec mapping."""
 
