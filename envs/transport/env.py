@@ -134,22 +134,28 @@ class TransportEnv(ParallelEnv, EzPickle):
 
     ## Rewards
     One shared team reward, the same for every agent, with weights ``RewardWeights``:
-    progress (potential-based: weight x decrease of the centroid's distance to the goal),
-    success bonus, minus contact (robot or object touching an obstacle or wall) and minus
+    progress (potential-based: weight x decrease of the centroid's distance to the goal; in an
+    ``approach`` episode, of the mean gap between the robots' discs and the object), success
+    bonus, minus contact (per body, robot or object, touching an obstacle or wall) and minus
     control effort. ``infos[a]`` holds each signed term as ``reward_progress``,
     ``reward_success``, ``reward_contact``, ``reward_effort`` and their sum ``reward_total``
     (``REWARD_INFO_KEYS``).
 
     ## Starting State
-    The scenario's robot poses, the object at rest at its vertices. ``scenario="random"`` draws
-    a new solvable scenario on every reset from the env's ``np_random``
-    (``envs.transport.generator.random_scenario`` with the ``generator`` argument's params).
+    The scenario's robot poses, the object at rest at its vertices. A family (``"random"``,
+    ``"push"``, ``"push_turn"``, ``"approach"``: ``envs.transport.families``) draws a new
+    scenario on every reset from the env's ``np_random``, with the ``generator`` argument's
+    params. ``reset(options={"scenario": spec})`` uses ``spec`` (any ``scenario`` argument) for
+    that episode only; the next reset without it returns to the env's scenario. Other option
+    keys are not read.
 
     ## Episode End
     * Termination (all agents, ``infos[a]["is_success"] = True``): the object's centroid is
-      within ``goal_tolerance`` of the goal.
-    * Truncation (all agents): ``max_cycles`` steps (default 4000 = 400 s, see
-      ``DEFAULT_MAX_CYCLES``).
+      within ``goal_tolerance`` of the goal (in an ``approach`` episode: every robot's disc is
+      within ``families.APPROACH_TOLERANCE``, 0.05 m, of the object).
+    * Truncation (all agents): ``max_cycles`` steps (by default the family's:
+      ``families.DEFAULT_MAX_CYCLES``, push 600, push_turn 800, approach 1500; 4000 = 400 s for
+      ``random`` and fixed scenarios, ``DEFAULT_MAX_CYCLES``).
 
     ## Infos
     Every entry is a flat number or bool (no nested dicts or strings, so TorchRL's
@@ -177,21 +183,24 @@ class TransportEnv(ParallelEnv, EzPickle):
     obs, rewards, terminations, truncations, infos = env.step(
         {a: env.action_space(a).sample() for a in env.agents})
     ```
-    * ``scenario``: a built-in name (``"paper_convex"``, ``"paper_concave"``, ``"random"``), a
-      path to a YAML file, a dict in the schema of ``envs/transport/scenario.py``, or a
-      ``Scenario``.
-    * ``generator``: the random generator's parameters, a ``RandomScenarioParams``
+    * ``scenario``: a built-in name (``"paper_convex"``, ``"paper_concave"``, or a family:
+      ``"random"``, ``"push"``, ``"push_turn"``, ``"approach"``), a path to a YAML file, a dict
+      in the schema of ``envs/transport/scenario.py``, or a ``Scenario``.
+    * ``generator``: the family's parameters, used on every reset: a ``RandomScenarioParams``
       (``envs.transport.generator``: arena, object kinds and sizes, obstacle count, clearance
-      margin, corridor shape, ...), used on every reset of ``scenario="random"``. ``None``
-      (default) means ``DEFAULT_RANDOM_PARAMS``; the env keeps it as ``generator_params``.
-      Given with any other scenario it raises ``ValueError`` (a fixed scenario draws nothing).
+      margin, corridor shape, ...) for ``random`` and ``approach``, a
+      ``families.PushScenarioParams`` (the object's distribution, goal distance and turn) for
+      ``push`` and ``push_turn``. ``None`` (default) means the family's
+      ``families.DEFAULT_PARAMS`` entry; the env keeps it as ``generator_params``. Another
+      type raises ``TypeError``; given with a fixed scenario it raises ``ValueError`` (a fixed
+      scenario draws nothing).
       Example:
       ``transport_v1.parallel_env(scenario="random", generator=RandomScenarioParams(max_obstacles=0))``.
     * ``action_mode``: ``"torque"`` (default) or ``"velocity"``.
     * ``render_mode``: ``None``, ``"human"`` or ``"rgb_array"`` (pygame-ce, imported lazily;
       frames 722 px on the arena's longer side, in ``envs.transport.palette``'s colours, with
       the time, the ``render_text`` lines and a legend overlaid).
-    * ``max_cycles``: truncation step count.
+    * ``max_cycles``: truncation step count; ``None`` (default): the family's (see Episode End).
     * ``robot``, ``physics``, ``observation``, ``reward``: parameter dataclasses.
     * ``randomization``: domain randomization (``envs.transport.randomization``,
       docs/method.md#domain-randomization). ``None`` (default): off, the nominal physics, bit
@@ -245,6 +254,13 @@ class TransportEnv(ParallelEnv, EzPickle):
       are unchanged bit for bit; the progress reward's goal distance now comes from NumPy's
       hypot instead of Python's, which can differ in the last bit (1e-16 m), so the version
       number was kept.
+    * v1 (task tiers): the scenario families ``push``, ``push_turn`` and ``approach`` with
+      their own default ``max_cycles`` (``max_cycles`` now defaults to None, the family's);
+      ``reset(options={"scenario": ...})``; the contact penalty and ``infos["contacts"]`` count
+      bodies touching obstacles or walls instead of shape pairs, and the effort weight fell
+      from 0.01 to 0.001. Dynamics, observations and episode ends are unchanged bit for bit
+      (the expert's episodes are identical), so the version number was kept; the rewards
+      changed, so returns and learned policies from before are not comparable.
     """
 
     metadata = {
