@@ -6,13 +6,21 @@ says its algorithm, task, wrapper and action mode. Any other SB3 zip (``PPO(...)
 of one of ``SB3_ALGOS`` is loaded too: its algorithm from the zip's own metadata
 (``zip_algo``) or as the caller names it, and its task, wrapper and action mode as the caller
 says (``ModelSpec``; defaults transport, central, torque), checked against the model's
-observation and action spaces."""
+observation and action spaces.
+
+Observation normalization: a model trained with ``normalize`` on (its config.yml) acts on
+observations normalized by the SB3 ``VecNormalize`` statistics saved beside its zip ``X.zip``,
+``X_vecnormalize.pkl`` (``baselines.train.vecnormalize_path``; a missing file is a
+``ConfigError`` naming it). A zip with no config.yml but such a file beside it (an SB3
+``VecNormalize.save`` under that name) is normalized by it too; with a config.yml that says
+``normalize`` is off, a file beside the zip is ignored."""
 
 from __future__ import annotations
 
 import dataclasses
 import json
 import pathlib
+import pickle
 import zipfile
 
 import numpy as np
@@ -20,7 +28,8 @@ import numpy as np
 from envs.transport.env import ACTION_MODES
 
 from .tasks import TASKS
-from .train import ALGOS, SB3_ALGOS, WRAPPERS, ConfigError, TrainConfig, read_config, sb3_class
+from .train import (ALGOS, SB3_ALGOS, WRAPPERS, ConfigError, TrainConfig, normalize_kwargs, read_config, sb3_class,
+                    vecnormalize_path)
 
 LOADABLE_ALGOS = tuple(dict.fromkeys(ALGOS + SB3_ALGOS))
 """Every algorithm name a model may be loaded as: the trained ones and SB3's."""
@@ -34,6 +43,28 @@ def config_beside(model_path: pathlib.Path) -> TrainConfig | None:
         if (folder / "config.yml").is_file():
             return read_config(folder)
     return None
+
+
+def load_normalization(model_path: pathlib.Path, required: bool):
+    """The SB3 ``VecNormalize`` saved beside ``model_path`` (``vecnormalize_path``), unpickled
+    as ``VecNormalize.load`` does but with no VecEnv under it (only its ``normalize_obs`` is
+    used); None where the file is absent and not ``required``, else ``ConfigError`` naming it."""
+    path = vecnormalize_path(model_path)
+    if not path.is_file():
+        if required:
+            raise ConfigError(f"{model_path} was trained with normalize on (its config.yml) but its VecNormalize "
+                              f"statistics {str(path)!r} are missing")
+        return None
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    try:
+        with open(path, "rb") as fh:
+            stats = pickle.load(fh)
+    except (OSError, pickle.UnpicklingError, EOFError, AttributeError, ImportError) as exc:
+        raise ConfigError(f"{str(path)!r} is not a readable VecNormalize file ({exc})") from None
+    if not isinstance(stats, VecNormalize):
+        raise ConfigError(f"{str(path)!r} holds a {type(stats).__name__}, not an SB3 VecNormalize")
+    return stats
 
 
 def zip_algo(model_path: pathlib.Path) -> str:
@@ -107,7 +138,9 @@ class LearnedPolicy:
 
     ``predict`` builds the observation the model was trained on (the three rows concatenated
     for the centralized wrapper; one row per robot for the shared one; for ``track``, each row
-    extended by its planner reference) and returns (3, 2) actions. For ``track`` the planner's
+    extended by its planner reference; then, for a normalized model, ``normalization``'s
+    ``normalize_obs``: (x - mean) / sqrt(var + epsilon) clipped to +-clip_obs) and returns
+    (3, 2) actions. For ``track`` the planner's
     per-step errors are in ``transport_errors`` and ``reference_errors``, as for the expert.
     """
 
@@ -133,6 +166,15 @@ class LearnedPolicy:
             raise ConfigError(f"{model_path} was trained in {cfg.action_mode} mode; evaluate it with "
                               f"--action-mode {cfg.action_mode}")
         self.model = sb3_class(cfg.algo).load(model_path, device="cpu")
+        if isinstance(cfg, TrainConfig):  # its config.yml says whether the statistics must be there
+            normalized = bool(normalize_kwargs(cfg.algo, cfg.hyperparams))
+            self.normalization = load_normalization(model_path, required=True) if normalized else None
+        else:
+            self.normalization = load_normalization(model_path, required=False)
+        """The SB3 ``VecNormalize`` whose observation statistics the model acts on, or None."""
+        if self.normalization is not None and self.normalization.observation_space.shape != self.model.observation_space.shape:
+            raise ConfigError(f"{vecnormalize_path(model_path)}: statistics of observations of shape "
+                              f"{self.normalization.observation_space.shape}, the model's are {self.model.observation_space.shape}")
         self._env = env
         self.generator = None
         if cfg.task == "track":
@@ -171,12 +213,14 @@ class LearnedPolicy:
                 self.generator.reset()
             obs = self.generator.observe(self._env.unwrapped.snapshot(), obs)
         if self.config.wrapper == "central":
-            action, _ = self.model.predict(obs.reshape(-1), deterministic=deterministic)
+            obs = obs.reshape(-1)
+        if self.normalization is not None:
+            obs = self.normalization.normalize_obs(obs)
+        action, _ = self.model.predict(obs, deterministic=deterministic)
+        if self.config.wrapper == "central":
             action = np.asarray(action).reshape(3, 2)
-        else:
-            action, _ = self.model.predict(obs, deterministic=deterministic)
         return np.clip(action, -1.0, 1.0).astype(np.float32), state
 
 
 __all__ = ["ALGOS", "LOADABLE_ALGOS", "LearnedPolicy", "ModelSpec", "SB3_ALGOS", "config_beside",
-           "zip_algo"]
+           "load_normalization", "zip_algo"]

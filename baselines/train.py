@@ -14,9 +14,27 @@ Hyperparameters come from ``baselines/hyperparams/<algo>.yml``, keyed by task (r
 style; ``--hyperparams`` names another file of the same form). Each task's entry holds
 ``n_envs``, ``eval_freq`` and ``checkpoint_freq`` (in timesteps), ``eval_episodes``, ``model``
 (the SB3 constructor's keyword arguments), ``bc`` (``bc.BCParams`` fields) and
-``demo_steps``/``demo_noise`` for the cloning algorithms, and ``shared`` (overrides for
-``--wrapper shared``). Unknown keys are errors. ``--n-envs N`` overrides ``n_envs`` (the
-training games; the resolved value is saved in config.yml).
+``demo_steps``/``demo_noise`` for the cloning algorithms, ``normalize`` (below) and ``shared``
+(overrides for ``--wrapper shared``). Unknown keys are errors. ``--n-envs N`` overrides
+``n_envs`` (the training games; the resolved value is saved in config.yml). ``eval_episodes``
+defaults to ``EVAL_EPISODES`` (10, the value of every built-in file); smaller values are
+accepted (quick configurations and tests use 1 or 2).
+
+``normalize``: ``false`` (the default: no normalization, the runs of earlier versions bit for
+bit) or SB3 ``VecNormalize`` keyword arguments, a mapping of ``norm_obs``, ``norm_reward``,
+``clip_obs``, ``clip_reward``, ``gamma`` (another key is an error); ``true`` is the empty
+mapping, i.e. SB3's defaults. ``gamma`` defaults to the model's ``gamma`` (its SB3 default
+where ``model`` does not set it). The resolved mapping (all five keys) is saved in config.yml.
+When on, the training VecEnv is wrapped in ``VecNormalize`` over its VecMonitor (the Monitor
+files log raw rewards); the eval env in ``VecNormalize(training=False, norm_reward=False)``,
+into which SB3's EvalCallback copies the training statistics before every evaluation. Every
+saved model ``X.zip`` then has its statistics beside it, ``X_vecnormalize.pkl``
+(``VecNormalize.save``; ``vecnormalize_path``): ``final_model``, ``best_model`` (saved when
+the EvalCallback saves a new best, so they are the statistics of that moment) and each
+checkpoint (written atomically before its zip, as the replay buffer is); ``--resume`` reloads
+the checkpoint's (``VecNormalize.load``), so the running statistics carry on.
+``baselines.policies.LearnedPolicy`` applies the observation normalization at evaluation.
+Not for bc and bc_ppo (the clone is fitted on raw observations).
 
 Training envs: with ``n_envs > 1`` the games run batched, stepped together in one
 ``transport_v1.vector_env`` (``baselines.vector.CentralSB3VecEnv`` / ``SharedSB3VecEnv``,
@@ -28,9 +46,13 @@ Written to DIR:
 * ``config.yml`` (the resolved configuration: everything needed to resume or load the model)
   and ``command.txt``;
 * ``final_model.zip``; ``best_model.zip`` and ``eval/evaluations.npz`` (SB3's EvalCallback on
-  a separate eval env, reseeded before every evaluation so evaluations are comparable);
+  a separate eval env, reseeded before every evaluation so evaluations are comparable: each
+  evaluation plays the same ``eval_episodes`` episodes; on a ``random`` scenario these are
+  ``eval_episodes`` different scenarios, the env's own generator drawing a new one at each
+  auto-reset after the seeded first);
 * ``checkpoints/rl_model_<N>_steps.zip`` (and ``..._replay_buffer.pkl`` for SAC/TD3), each
   written atomically (to a temporary name, then renamed);
+* with ``normalize`` on, ``<model>_vecnormalize.pkl`` beside each model zip (above);
 * ``monitor/*.monitor.csv`` (SB3 Monitor files, one set per training session: for the
   centralized wrapper with one game ``train_s<k>_0.monitor.csv``, else one VecMonitor file
   ``train_s<k>.monitor.csv`` for all games) and
@@ -40,9 +62,10 @@ Written to DIR:
   sessions), per-session figures.
 
 Seeds: ``--seed S`` seeds SB3 (torch, numpy, random: ``set_random_seed``); training game g is
-reset first with ``1_000_000 + 1000 S + g``, the eval env with ``2_000_000 + 1000 S``, and
-demonstration episode k with ``3_000_000 + 1000 S + k``, so training never starts from the
-scenarios ``experiments.evaluate`` uses (seeds below 1,000,000).
+reset first with ``1_000_000 + 1000 S + g``, the eval env with ``2_000_000 + 1000 S``
+(``EVAL_SEED``; its later episodes continue that env's generator), and demonstration episode k
+with ``3_000_000 + 1000 S + k``, so the three pools are disjoint and neither training nor its
+evaluation starts from the scenarios ``experiments.evaluate`` uses (seeds below 1,000,000).
 
 ``--resume DIR`` reads DIR/config.yml and continues from the newest checkpoint (the timestep
 count carries on); a finished run is left as it is. Bad arguments print one line and exit 2.
@@ -81,7 +104,12 @@ HYPERPARAMS_DIR = pathlib.Path(__file__).resolve().parent / "hyperparams"
 TRAIN_SEED, EVAL_SEED, DEMO_SEED = 1_000_000, 2_000_000, 3_000_000
 SEED_STRIDE = 1000
 ENTRY_KEYS = {"n_envs", "eval_freq", "eval_episodes", "checkpoint_freq", "model", "bc", "demo_steps", "demo_noise",
-              "action_noise_std", "shared"}
+              "action_noise_std", "normalize", "shared"}
+EVAL_EPISODES = 10
+"""The default ``eval_episodes``: episodes per training-time evaluation (games, for the shared wrapper)."""
+NORMALIZE_KEYS = ("norm_obs", "norm_reward", "clip_obs", "clip_reward", "gamma")
+"""The SB3 ``VecNormalize`` keyword arguments a ``normalize`` mapping may set."""
+VECNORMALIZE_SUFFIX = "_vecnormalize.pkl"
 _CHECKPOINT = re.compile(r"rl_model_(\d+)_steps\.zip$")
 
 
@@ -122,7 +150,7 @@ def load_hyperparams(algo: str, task: str, wrapper: str, path: os.PathLike | Non
                 entry[key] = value
     entry.setdefault("model", {})
     entry.setdefault("n_envs", 1)
-    entry.setdefault("eval_episodes", 2)
+    entry.setdefault("eval_episodes", EVAL_EPISODES)
     for key in ("n_envs", "eval_freq", "eval_episodes", "checkpoint_freq"):
         value = entry.get(key)
         if key in entry and not (isinstance(value, int) and not isinstance(value, bool) and value >= 1):
@@ -143,7 +171,52 @@ def load_hyperparams(algo: str, task: str, wrapper: str, path: os.PathLike | Non
             BCParams(**entry.get("bc", {}))
         except (TypeError, ValueError) as exc:
             raise ConfigError(f"{path}: {task}.bc: {exc}") from None
+    if "normalize" in entry:
+        try:
+            entry["normalize"] = normalize_kwargs(algo, entry)
+        except ConfigError as exc:
+            raise ConfigError(f"{path}: {task}.{exc}") from None
     return entry
+
+
+def normalize_kwargs(algo: str, hp: dict) -> dict | bool:
+    """``hp["normalize"]`` resolved (module docstring): False (absent or false) or the five
+    ``NORMALIZE_KEYS`` of SB3's ``VecNormalize``, the missing ones SB3's defaults and ``gamma``
+    the model's. ``ConfigError`` (its message starting ``normalize``) naming an unknown key, a
+    value of the wrong type, or a cloning algorithm."""
+    value = hp.get("normalize", False)
+    if value is False:
+        return False
+    if value is True:
+        value = {}
+    if not isinstance(value, dict):
+        raise ConfigError(f"normalize must be false, true or a mapping of {', '.join(NORMALIZE_KEYS)}, got {value!r}")
+    unknown = set(value) - set(NORMALIZE_KEYS)
+    if unknown:
+        raise ConfigError(f"normalize: unknown key {sorted(unknown)[0]!r} (allowed: {', '.join(NORMALIZE_KEYS)})")
+    if algo in ("bc", "bc_ppo"):
+        raise ConfigError(f"normalize is not supported for {algo} (the clone is fitted on raw observations)")
+    import inspect
+
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    defaults = {k: p.default for k, p in inspect.signature(VecNormalize.__init__).parameters.items()}
+    model_gamma = hp.get("model", {}).get("gamma", inspect.signature(sb3_class(algo).__init__).parameters["gamma"].default)
+    resolved = {k: value.get(k, model_gamma if k == "gamma" else defaults[k]) for k in NORMALIZE_KEYS}
+    for key in ("norm_obs", "norm_reward"):
+        if not isinstance(resolved[key], bool):
+            raise ConfigError(f"normalize: {key} must be true or false, got {resolved[key]!r}")
+    for key in ("clip_obs", "clip_reward", "gamma"):
+        if isinstance(resolved[key], bool) or not isinstance(resolved[key], (int, float)) or resolved[key] <= 0:
+            raise ConfigError(f"normalize: {key} must be a number > 0, got {resolved[key]!r}")
+        resolved[key] = float(resolved[key])
+    return resolved
+
+
+def vecnormalize_path(model_path: os.PathLike) -> pathlib.Path:
+    """The ``VecNormalize`` statistics saved beside the model zip ``X.zip``: ``X_vecnormalize.pkl``."""
+    model_path = pathlib.Path(model_path)
+    return model_path.with_name(model_path.stem + VECNORMALIZE_SUFFIX)
 
 
 def check_choices(algo: str, task: str, wrapper: str) -> None:
@@ -197,6 +270,12 @@ class TrainConfig:
         object.__setattr__(self, "scenario", spec.spec)
         if self.demos is not None and self.algo not in ("bc", "bc_ppo"):
             raise ConfigError(f"--demos is for bc and bc_ppo, not {self.algo}")
+        if "normalize" in self.hyperparams:  # resolved, so that config.yml says every setting
+            try:
+                normalize = normalize_kwargs(self.algo, self.hyperparams)
+            except ConfigError as exc:
+                raise ConfigError(f"hyperparameters of {self.algo}/{self.task}: {exc}") from None
+            object.__setattr__(self, "hyperparams", {**self.hyperparams, "normalize": normalize})
 
     def env_kwargs(self) -> dict:
         return {"scenario": self.scenario, "action_mode": self.action_mode}
@@ -253,9 +332,18 @@ def _callbacks(cfg: TrainConfig, hp: dict, out: pathlib.Path, eval_env, session:
                 self.eval_env.seed(EVAL_SEED + SEED_STRIDE * cfg.seed)
             return super()._on_step()
 
+    class SaveNormalization(BaseCallback):
+        """The training env's ``VecNormalize`` statistics beside ``best_model.zip`` (the
+        EvalCallback's ``callback_on_new_best``: run right after it saves the new best)."""
+
+        def _on_step(self) -> bool:
+            save_normalization(self.model, out / "best_model.zip")
+            return True
+
     class AtomicCheckpoint(BaseCallback):
-        """Every ``freq`` timesteps: the replay buffer (off-policy), then the model, each
-        atomically; then ``training_state.json`` (wall time so far)."""
+        """Every ``freq`` timesteps: the replay buffer (off-policy) and the ``VecNormalize``
+        statistics (``normalize``), then the model, each atomically; then
+        ``rl_model_<N>_steps.json`` (wall time so far)."""
 
         def __init__(self, freq: int):
             super().__init__()
@@ -273,6 +361,7 @@ def _callbacks(cfg: TrainConfig, hp: dict, out: pathlib.Path, eval_env, session:
                 n = self.num_timesteps
                 if hasattr(self.model, "replay_buffer") and self.model.replay_buffer is not None:
                     atomic_save(self.model.save_replay_buffer, folder / f"rl_model_{n}_steps_replay_buffer.pkl")
+                save_normalization(self.model, folder / f"rl_model_{n}_steps.zip")
                 atomic_save(self.model.save, folder / f"rl_model_{n}_steps.zip")
                 state = {"timesteps": n, "wall_time_s": session["prior_wall_s"] + time.perf_counter() - session["start"]}
                 write_json(folder / f"rl_model_{n}_steps.json", state)
@@ -285,10 +374,32 @@ def _callbacks(cfg: TrainConfig, hp: dict, out: pathlib.Path, eval_env, session:
     if hp.get("eval_freq"):
         eval_cb = SeededEvalCallback(eval_env, n_eval_episodes=hp["eval_episodes"] * (3 if cfg.wrapper == "shared" else 1),
                                      eval_freq=max(hp["eval_freq"] // n_envs, 1), log_path=str(out / "eval"),
-                                     best_model_save_path=str(out), deterministic=True, verbose=0)
+                                     best_model_save_path=str(out), deterministic=True, verbose=0,
+                                     callback_on_new_best=SaveNormalization() if normalize_kwargs(cfg.algo, hp) else None)
         _restore_evaluations(eval_cb, out / "eval" / "evaluations.npz", session["start_timesteps"])
         callbacks.append(eval_cb)
     return callbacks
+
+
+def save_normalization(model, model_path: pathlib.Path) -> None:
+    """The ``VecNormalize`` statistics of ``model``'s training env, atomically, to
+    ``vecnormalize_path(model_path)``; nothing when the env is not normalized."""
+    venv = model.get_vec_normalize_env()
+    if venv is not None:
+        atomic_save(venv.save, vecnormalize_path(model_path))
+
+
+def _normalized(venv, kwargs: dict | bool, training: bool = True):
+    """``venv`` in SB3's ``VecNormalize(**kwargs)`` (``normalize_kwargs``); as it is for False.
+    An eval env (``training`` False) normalizes no reward and never updates its statistics:
+    the EvalCallback copies the training env's in before each evaluation."""
+    if not kwargs:
+        return venv
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    if training:
+        return VecNormalize(venv, **kwargs)
+    return VecNormalize(venv, training=False, **{**kwargs, "norm_reward": False})
 
 
 def _restore_evaluations(cb, path: pathlib.Path, upto: int) -> None:
@@ -408,7 +519,17 @@ def train(cfg: TrainConfig, out: os.PathLike, progress_bar: bool = True, resume:
             prior_wall = float(json.loads(state_file.read_text())["wall_time_s"])
     session = {"start": time.perf_counter(), "prior_wall_s": prior_wall, "start_timesteps": start_timesteps}
     env = make_vec_env(cfg, hp["n_envs"], TRAIN_SEED + SEED_STRIDE * cfg.seed, out / "monitor" / f"train_s{k}")
+    normalize = normalize_kwargs(cfg.algo, hp)
     bc_history = None
+    if found and normalize:
+        from stable_baselines3.common.vec_env import VecNormalize
+
+        stats = vecnormalize_path(found[1])
+        if not stats.is_file():
+            raise ConfigError(f"cannot resume: {str(stats)!r} (the VecNormalize statistics of {found[1].name}) is missing")
+        env = VecNormalize.load(str(stats), env)  # the running statistics carry on
+    else:
+        env = _normalized(env, normalize)
     if found:
         model = sb3_class(cfg.algo).load(found[1], env=env, device="cpu")
         buffer = found[1].with_name(found[1].stem + "_replay_buffer.pkl")
@@ -425,8 +546,8 @@ def train(cfg: TrainConfig, out: os.PathLike, progress_bar: bool = True, resume:
     rl_steps = 0 if cfg.algo == "bc" else cfg.timesteps
     learn_s = 0.0
     if rl_steps > model.num_timesteps:
-        eval_env = make_vec_env(cfg, 1, EVAL_SEED + SEED_STRIDE * cfg.seed, out / "monitor" / f"eval_s{k}",
-                                batched=hp["n_envs"] > 1)
+        eval_env = _normalized(make_vec_env(cfg, 1, EVAL_SEED + SEED_STRIDE * cfg.seed, out / "monitor" / f"eval_s{k}",
+                                            batched=hp["n_envs"] > 1), normalize, training=False)
         callbacks = _callbacks(cfg, hp, out, eval_env, session)
         tic = time.perf_counter()
         before = model.num_timesteps
@@ -437,8 +558,10 @@ def train(cfg: TrainConfig, out: os.PathLike, progress_bar: bool = True, resume:
         eval_env.close()
     else:
         learned = 0
+    save_normalization(model, out / "final_model.zip")
     atomic_save(model.save, out / "final_model.zip")
     if not (out / "best_model.zip").is_file():
+        save_normalization(model, out / "best_model.zip")
         atomic_save(model.save, out / "best_model.zip")  # no evaluation ran: the final model
     env.close()
     model.logger.close()  # SB3 leaves progress.csv and the TensorBoard writer open otherwise

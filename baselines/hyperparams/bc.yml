@@ -1,6 +1,7 @@
 # Behaviour cloning per task. --timesteps is the number of expert steps recorded; demo_noise is
 # the std of the executed-action noise (DART); bc holds baselines.bc.BCParams; model is the PPO
 # policy that is cloned (the same network as ppo.yml, so bc_ppo can fine-tune it).
+# bc runs no RL, hence no training-time evaluation: no eval_freq/eval_episodes here.
 transport:
   n_envs: 1
   demo_noise: 0.2

@@ -3,7 +3,7 @@
 transport:
   n_envs: 4
   eval_freq: 20000
-  eval_episodes: 2
+  eval_episodes: 10
   checkpoint_freq: 20000
   demo_steps: 30000
   demo_noise: 0.2
@@ -27,7 +27,7 @@ transport:
 track:
   n_envs: 4
   eval_freq: 20000
-  eval_episodes: 2
+  eval_episodes: 10
   checkpoint_freq: 20000
   demo_steps: 30000
   demo_noise: 0.2

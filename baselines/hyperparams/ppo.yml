@@ -4,7 +4,7 @@
 transport:
   n_envs: 4
   eval_freq: 20000
-  eval_episodes: 2
+  eval_episodes: 10
   checkpoint_freq: 20000
   model:
     policy: MlpPolicy
@@ -25,7 +25,7 @@ transport:
 track:
   n_envs: 4
   eval_freq: 20000
-  eval_episodes: 2
+  eval_episodes: 10
   checkpoint_freq: 20000
   model:
     policy: MlpPolicy

@@ -2,7 +2,7 @@
 transport:
   n_envs: 1
   eval_freq: 20000
-  eval_episodes: 2
+  eval_episodes: 10
   checkpoint_freq: 20000
   model:
     policy: MlpPolicy
@@ -18,7 +18,7 @@ transport:
 track:
   n_envs: 1
   eval_freq: 20000
-  eval_episodes: 2
+  eval_episodes: 10
   checkpoint_freq: 20000
   model:
     policy: MlpPolicy

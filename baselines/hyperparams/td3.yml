@@ -3,7 +3,7 @@
 transport:
   n_envs: 1
   eval_freq: 20000
-  eval_episodes: 2
+  eval_episodes: 10
   checkpoint_freq: 20000
   action_noise_std: 0.2
   model:
@@ -19,7 +19,7 @@ transport:
 track:
   n_envs: 1
   eval_freq: 20000
-  eval_episodes: 2
+  eval_episodes: 10
   checkpoint_freq: 20000
   action_noise_std: 0.2
   model:
