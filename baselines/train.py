@@ -518,15 +518,15 @@ def train(cfg: TrainConfig, out: os.PathLike, progress_bar: bool = True, resume:
         if state_file.is_file():
             prior_wall = float(json.loads(state_file.read_text())["wall_time_s"])
     session = {"start": time.perf_counter(), "prior_wall_s": prior_wall, "start_timesteps": start_timesteps}
-    env = make_vec_env(cfg, hp["n_envs"], TRAIN_SEED + SEED_STRIDE * cfg.seed, out / "monitor" / f"train_s{k}")
     normalize = normalize_kwargs(cfg.algo, hp)
+    stats = vecnormalize_path(found[1]) if found and normalize else None
+    if stats is not None and not stats.is_file():
+        raise ConfigError(f"cannot resume: {str(stats)!r} (the VecNormalize statistics of {found[1].name}) is missing")
+    env = make_vec_env(cfg, hp["n_envs"], TRAIN_SEED + SEED_STRIDE * cfg.seed, out / "monitor" / f"train_s{k}")
     bc_history = None
-    if found and normalize:
+    if stats is not None:
         from stable_baselines3.common.vec_env import VecNormalize
 
-        stats = vecnormalize_path(found[1])
-        if not stats.is_file():
-            raise ConfigError(f"cannot resume: {str(stats)!r} (the VecNormalize statistics of {found[1].name}) is missing")
         env = VecNormalize.load(str(stats), env)  # the running statistics carry on
     else:
         env = _normalized(env, normalize)
