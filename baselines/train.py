@@ -36,6 +36,11 @@ the checkpoint's (``VecNormalize.load``), so the running statistics carry on.
 ``baselines.policies.LearnedPolicy`` applies the observation normalization at evaluation.
 Not for bc and bc_ppo (the clone is fitted on raw observations).
 
+``critic_warmup`` (bc_ppo only; default 0): the first that many of the ``--timesteps`` PPO
+steps update the value network alone, the actor frozen as cloned (``frozen_actor``), so that
+the fine-tuning starts from a critic fitted to the clone's own returns instead of moving the
+actor along the advantages of an untrained one (which undid the clone).
+
 Training envs: with ``n_envs > 1`` the games run batched, stepped together in one
 ``transport_v1.vector_env`` (``baselines.vector.CentralSB3VecEnv`` / ``SharedSB3VecEnv``,
 equal bit for bit to a DummyVecEnv of ``CentralTransportEnv`` / to ``SharedVecEnv``); with
@@ -74,6 +79,7 @@ count carries on); a finished run is left as it is. Bad arguments print one line
 from __future__ import annotations
 
 import argparse
+import contextlib
 import copy
 import dataclasses
 import json
@@ -104,7 +110,7 @@ HYPERPARAMS_DIR = pathlib.Path(__file__).resolve().parent / "hyperparams"
 TRAIN_SEED, EVAL_SEED, DEMO_SEED = 1_000_000, 2_000_000, 3_000_000
 SEED_STRIDE = 1000
 ENTRY_KEYS = {"n_envs", "eval_freq", "eval_episodes", "checkpoint_freq", "model", "bc", "demo_steps", "demo_noise",
-              "action_noise_std", "normalize", "shared"}
+              "action_noise_std", "normalize", "critic_warmup", "shared"}
 EVAL_EPISODES = 10
 """The default ``eval_episodes``: episodes per training-time evaluation (games, for the shared wrapper)."""
 NORMALIZE_KEYS = ("norm_obs", "norm_reward", "clip_obs", "clip_reward", "gamma")
@@ -155,6 +161,12 @@ def load_hyperparams(algo: str, task: str, wrapper: str, path: os.PathLike | Non
         value = entry.get(key)
         if key in entry and not (isinstance(value, int) and not isinstance(value, bool) and value >= 1):
             raise ConfigError(f"{path}: {task}.{key} must be an integer >= 1, got {value!r}")
+    if "critic_warmup" in entry:
+        value = entry["critic_warmup"]
+        if algo != "bc_ppo":
+            raise ConfigError(f"{path}: {task}.critic_warmup is for bc_ppo only, not {algo}")
+        if isinstance(value, bool) or not (isinstance(value, int) and value >= 0):
+            raise ConfigError(f"{path}: {task}.critic_warmup must be an integer >= 0 [timesteps], got {value!r}")
     if not isinstance(entry["model"], dict):
         raise ConfigError(f"{path}: {task}.model must be a mapping of SB3 constructor arguments")
     import inspect
@@ -459,6 +471,29 @@ def _new_model(cfg: TrainConfig, hp: dict, env):
         raise ConfigError(f"hyperparameters of {cfg.algo}/{cfg.task}: {exc}") from None
 
 
+@contextlib.contextmanager
+def frozen_actor(policy):
+    """Inside: the actor of an SB3 ``ActorCriticPolicy`` (its policy network, action head and
+    log-std) takes no gradient, so PPO's updates train the value network alone (the optimizer
+    skips parameters without a gradient); afterwards every parameter trains again."""
+    import torch
+
+    actor = [*policy.mlp_extractor.policy_net.parameters(), *policy.action_net.parameters()]
+    if isinstance(getattr(policy, "log_std", None), torch.nn.Parameter):
+        actor.append(policy.log_std)
+    if policy.share_features_extractor:
+        actor += list(policy.features_extractor.parameters())  # shared: the critic may not move it either
+    flags = [p.requires_grad for p in actor]
+    for p in actor:
+        p.requires_grad_(False)
+        p.grad = None
+    try:
+        yield
+    finally:
+        for p, flag in zip(actor, flags):
+            p.requires_grad_(flag)
+
+
 def _clone(cfg: TrainConfig, hp: dict, env, out: pathlib.Path):
     """Demonstrations (collected or loaded) and a BC-trained PPO model."""
     from .bc import BCParams, behaviour_clone, collect_demonstrations, load_demonstrations, save_demonstrations
@@ -551,8 +586,16 @@ def train(cfg: TrainConfig, out: os.PathLike, progress_bar: bool = True, resume:
         callbacks = _callbacks(cfg, hp, out, eval_env, session)
         tic = time.perf_counter()
         before = model.num_timesteps
-        model.learn(total_timesteps=rl_steps - model.num_timesteps, callback=callbacks, progress_bar=progress_bar,
-                    reset_num_timesteps=not found, tb_log_name="tb")
+        warmup = min(int(hp.get("critic_warmup", 0)), rl_steps) if cfg.algo == "bc_ppo" else 0
+        fresh = not found
+        if model.num_timesteps < warmup:  # the clone's critic learns its returns; the actor stays the clone
+            with frozen_actor(model.policy):
+                model.learn(total_timesteps=warmup - model.num_timesteps, callback=callbacks, progress_bar=progress_bar,
+                            reset_num_timesteps=fresh, tb_log_name="tb")
+            fresh = False  # the fine-tuning continues the count
+        if rl_steps > model.num_timesteps:
+            model.learn(total_timesteps=rl_steps - model.num_timesteps, callback=callbacks, progress_bar=progress_bar,
+                        reset_num_timesteps=fresh, tb_log_name="tb")
         learn_s = time.perf_counter() - tic
         learned = model.num_timesteps - before
         eval_env.close()

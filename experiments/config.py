@@ -145,12 +145,22 @@ class PolicySpec:
     ``name``, or ``name_wrapper`` off the central wrapper."""
     wrapper: str = "central"
     """The training wrapper (``baselines.train.WRAPPERS``; SAC and TD3: central only)."""
-    timesteps: int | None = None
-    """Training steps (>= 1; required for a learned policy, None for a fixed one)."""
+    timesteps: int | tuple[tuple[str, int], ...] | None = None
+    """Training steps (>= 1; required for a learned policy, None for a fixed one): one budget
+    for every scenario, or per scenario label as ``((label, steps), ...)`` (a YAML mapping
+    ``{push: 2000000, random: 1000000}``), in which case the policy is trained and evaluated on
+    those scenarios only (see ``budget``)."""
     hyperparams: str | None = None
     """Absolute path of a hyperparameter file (None: the built-in ``baselines/hyperparams``)."""
     tasks: tuple[str, ...] = ()
     """The tasks it is trained and evaluated on (learned: non-empty, distinct; fixed: ())."""
+
+    def budget(self, scenario_label: str) -> int | None:
+        """The training steps on the scenario labelled ``scenario_label``, or None when the
+        policy is not trained (a fixed policy) or not run on that scenario."""
+        if not isinstance(self.timesteps, tuple):
+            return self.timesteps
+        return dict(self.timesteps).get(scenario_label)
 
     @property
     def fixed(self) -> bool:
@@ -173,7 +183,13 @@ class PolicySpec:
             raise ConfigError(f"{self.name} runs on the centralized wrapper only", "wrapper")
         if self.timesteps is None:
             raise ConfigError(f"is required for learned policy {self.name}", "timesteps")
-        _int(self.timesteps, "timesteps", 1)
+        if isinstance(self.timesteps, tuple):
+            if not self.timesteps:
+                raise ConfigError("must be an integer or a non-empty mapping scenario label -> integer", "timesteps")
+            for label, steps in self.timesteps:
+                _int(steps, f"timesteps.{label}", 1)
+        else:
+            _int(self.timesteps, "timesteps", 1)
         _distinct(self.tasks, "tasks", TASKS, f"from {TASKS}")
         if self.hyperparams is not None and not pathlib.Path(self.hyperparams).is_file():
             raise ConfigError(f"{self.hyperparams!r} is not a file", "hyperparams")
@@ -210,7 +226,10 @@ class PolicySpec:
             if not file.is_file():
                 raise ConfigError(f"{hyper!r} is not a file", "hyperparams")
             hyper = str(file)
-        return cls(name, label, wrapper, entry.get("timesteps"), hyper, tuple(ptasks))
+        steps = entry.get("timesteps")
+        if isinstance(steps, dict):
+            steps = tuple((str(k), v) for k, v in steps.items())
+        return cls(name, label, wrapper, steps, hyper, tuple(ptasks))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -280,6 +299,12 @@ class Experiment:
             if not p.fixed:
                 with _under(f"policies[{i}]"):
                     _distinct(p.tasks, "tasks", self.tasks, f"of the config's {list(self.tasks)}")
+                if isinstance(p.timesteps, tuple):
+                    known = {sc.label for sc in self.scenarios}
+                    for label, _ in p.timesteps:
+                        if label not in known:
+                            raise ConfigError(f"{label!r} is not a scenario label of the config ({', '.join(sorted(known))})",
+                                              f"policies[{i}].timesteps")
 
     @property
     def resolved(self) -> dict:
@@ -301,6 +326,8 @@ class Experiment:
                 if p.fixed:
                     evals.append(Unit("eval", f"{p.label}-{sc.label}", p, sc, None, None))
                     continue
+                if p.budget(sc.label) is None:
+                    continue  # per-scenario budgets without this scenario
                 for task in p.tasks:
                     for seed in self.training_seeds:
                         uid = f"{p.label}-{task}-{sc.label}-s{seed}"

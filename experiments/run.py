@@ -19,6 +19,7 @@ policies:
   - {name: ppo, timesteps: 20000}                    # learned: name, timesteps required
   - {name: ppo, wrapper: shared, label: ppo_shared, timesteps: 20000, tasks: [transport],
      hyperparams: my_ppo.yml}
+  - {name: sac, timesteps: {random: 50000}}          # per-scenario budgets: only these scenarios
 training_seeds: [0, 1]           # one model per learned policy x task x scenario x seed
 evaluation: {episodes: 3, seed: 0}   # per fixed scenario: episodes with reset seeds seed, seed+1, ...
 ```
@@ -27,9 +28,10 @@ The config is read into the frozen dataclasses of ``experiments.config`` (``load
 checked before any work starts; an error names the bad key (exit code 2). A ``scenarios`` entry
 is resolved as every command's ``--scenario`` is (``envs.transport.scenario_spec``): a scenario
 file must exist and load.
-Learned policies are trained on the scenario they are evaluated on (``random``: on random
-scenarios from the training seeds, which never overlap evaluation seeds; see
-``baselines.train``). The expert and random policy do not learn and have no task: they are
+Learned policies are trained on the scenario they are evaluated on: every scenario of the
+config, or, when ``timesteps`` maps scenario labels to budgets, those scenarios only. A family
+(``random``, ``push``, ...) is trained on scenarios from the training seeds, which never
+overlap evaluation seeds (see ``baselines.train``). The expert and random policy do not learn and have no task: they are
 evaluated once per scenario, and their row is repeated for every task.
 
 ## The run folder (default ``runs/<name>-<YYYYmmdd-HHMMSS>/``)
@@ -104,7 +106,8 @@ def _train_unit(unit: Unit, exp: Experiment, run_dir: pathlib.Path) -> str:
         return f"done earlier: {result['timesteps']} timesteps"
     p = unit.policy
     hp = load_hyperparams(p.name, unit.task, p.wrapper, p.hyperparams)
-    cfg = TrainConfig(p.name, unit.task, unit.scenario.spec, p.timesteps, unit.seed, p.wrapper, exp.action_mode, hp)
+    cfg = TrainConfig(p.name, unit.task, unit.scenario.spec, p.budget(unit.scenario.label), unit.seed, p.wrapper,
+                      exp.action_mode, hp)
     resume = (out / "config.yml").is_file()
     result = train(cfg, out, progress_bar=False, resume=resume,
                    command=f"(experiments.run unit {unit.id})")

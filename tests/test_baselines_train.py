@@ -484,3 +484,47 @@ def test_the_command_line_shows_sb3s_progress_bar(tmp_path, capsys):
     printed = capsys.readouterr()
     assert "64/64" in printed.out + printed.err  # the bar's final count
     assert json.loads((out / "training.json").read_text())["timesteps"] == 64
+
+
+def _actor_critic(policy):
+    actor = [p.detach().clone() for p in (*policy.mlp_extractor.policy_net.parameters(),
+                                          *policy.action_net.parameters(), policy.log_std)]
+    critic = [p.detach().clone() for p in (*policy.mlp_extractor.value_net.parameters(),
+                                           *policy.value_net.parameters())]
+    return actor, critic
+
+
+def test_frozen_actor_trains_the_critic_alone_and_then_releases_the_actor():
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    env = DummyVecEnv([lambda: CentralTransportEnv(scenario="push", max_cycles=64)])
+    model = PPO("MlpPolicy", env, n_steps=64, batch_size=32, n_epochs=2, seed=0, device="cpu",
+                policy_kwargs={"net_arch": [32, 32]})
+    actor0, critic0 = _actor_critic(model.policy)
+    with T.frozen_actor(model.policy):
+        model.learn(64)
+    actor1, critic1 = _actor_critic(model.policy)
+    assert all(torch.equal(a, b) for a, b in zip(actor0, actor1))
+    assert not all(torch.equal(a, b) for a, b in zip(critic0, critic1))
+    assert all(p.requires_grad for p in model.policy.parameters())
+    model.learn(64, reset_num_timesteps=False)
+    actor2, _ = _actor_critic(model.policy)
+    assert not all(torch.equal(a, b) for a, b in zip(actor1, actor2))
+
+
+def test_critic_warmup_is_checked_and_counts_in_the_budget(tmp_path):
+    path = tmp_path / "ppo.yml"
+    path.write_text(yaml.safe_dump({"transport": {"critic_warmup": 100}}))
+    with pytest.raises(T.ConfigError, match="critic_warmup is for bc_ppo only, not ppo"):
+        T.load_hyperparams("ppo", "transport", "central", path)
+    path.write_text(yaml.safe_dump({"transport": {"critic_warmup": -1}}))
+    with pytest.raises(T.ConfigError, match="critic_warmup must be an integer >= 0"):
+        T.load_hyperparams("bc_ppo", "transport", "central", path)
+    hp = tiny("bc_ppo", "transport", "central")
+    hp.update(critic_warmup=64, eval_freq=None, checkpoint_freq=None)
+    cfg = T.TrainConfig("bc_ppo", "transport", "push", 128, 0, hyperparams=hp)
+    result = T.train(cfg, tmp_path / "run", progress_bar=False)
+    assert result["timesteps"] == 128 and not result["resumed"]
+    progress = (tmp_path / "run" / "logs" / "session_0" / "progress.csv").read_text().splitlines()
+    assert len(progress) >= 3  # the warm-up's and the fine-tuning's updates, in one log

@@ -394,3 +394,26 @@ def test_a_scenario_yaml_path_runs_end_to_end(tmp_path, capsys):
     assert saved["scenarios"][1]["name"] == str((tmp_path / "maps" / "convex_copy.yaml").resolve())
     rows = json.loads((out / "summary.json").read_text())
     assert sorted(r["scenario"] for r in rows) == ["convex_copy", "paper_convex"]
+
+
+def test_per_scenario_budgets_train_only_those_scenarios(tmp_path):
+    from experiments.config import ConfigError, load_config
+
+    path = tmp_path / "tiers.yaml"
+    path.write_text(
+        "name: tiers\nscenarios: [paper_convex, {name: push, seeds: [0, 2]}]\n"
+        "policies:\n  - expert\n  - {name: ppo, timesteps: {push: 300}}\n  - {name: sac, timesteps: 200}\n"
+        "training_seeds: [0, 1]\n")
+    exp = load_config(path)
+    train = [u for u in exp.units() if u.kind == "train"]
+    assert sorted(u.id for u in train if u.policy.name == "ppo") == ["ppo-transport-push-s0", "ppo-transport-push-s1"]
+    assert len([u for u in train if u.policy.name == "sac"]) == 4  # one budget: every scenario
+    assert exp.policies[1].budget("push") == 300 and exp.policies[1].budget("paper_convex") is None
+    evals = {u.id for u in exp.units() if u.kind == "eval"}
+    assert "ppo-transport-push-s0" in evals and not any(e.startswith("ppo-transport-paper_convex") for e in evals)
+    path.write_text("name: tiers\nscenarios: [paper_convex]\npolicies:\n  - {name: ppo, timesteps: {push: 300}}\n")
+    with pytest.raises(ConfigError, match=r"'policies\[0\].timesteps': 'push' is not a scenario label"):
+        load_config(path)
+    path.write_text("name: tiers\nscenarios: [push]\npolicies:\n  - {name: ppo, timesteps: {push: 0}}\n")
+    with pytest.raises(ConfigError, match=r"timesteps.push.*must be an integer >= 1"):
+        load_config(path)

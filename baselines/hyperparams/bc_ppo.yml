@@ -1,5 +1,6 @@
 # Behaviour cloning (demo_steps expert steps, bc: BCParams), then PPO fine-tuning for
-# --timesteps. A small initial log-std and learning rate keep PPO from undoing the clone.
+# --timesteps, of which the first critic_warmup train the critic alone (the actor frozen).
+# A small initial log-std and learning rate keep PPO from undoing the clone.
 transport:
   n_envs: 4
   eval_freq: 20000
@@ -7,6 +8,7 @@ transport:
   checkpoint_freq: 20000
   demo_steps: 30000
   demo_noise: 0.2
+  critic_warmup: 20000
   bc: {epochs: 30, batch_size: 256, learning_rate: 1.0e-3, val_fraction: 0.2, gamma: 0.99}
   model:
     policy: MlpPolicy
@@ -31,6 +33,7 @@ track:
   checkpoint_freq: 20000
   demo_steps: 30000
   demo_noise: 0.2
+  critic_warmup: 20000
   bc: {epochs: 30, batch_size: 256, learning_rate: 1.0e-3, val_fraction: 0.2, gamma: 0.95}
   model:
     policy: MlpPolicy
