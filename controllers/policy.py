@@ -6,6 +6,10 @@ array of the three agents' observations in agent order (``robot_0`` first), and 
 ``(actions, state)`` with ``actions`` a (3, 2) array in the env's action space ([-1, 1]^2 per
 agent). ``episode_start`` (a bool or a (3,) bool array) tells a stateful policy that a new
 episode began; ``state`` is passed back unchanged by policies that keep their own.
+
+Besides the expert (``controllers.expert``) and the learned policies, three fixed anchors give a
+result table its scale: ``RandomPolicy`` (uniform random actions), ``ForwardPolicy`` (every robot
+full forward) and ``ZeroPolicy`` (every action zero: the robots brake or hold still).
 """
 
 from __future__ import annotations
@@ -32,3 +36,38 @@ class RandomPolicy:
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         return self.rng.uniform(-1.0, 1.0, size=(self.n_agents, 2)).astype(np.float32), state
+
+
+FORWARD_ACTIONS = {"torque": (1.0, 1.0), "velocity": (1.0, 0.0)}
+"""Per action mode (the keys are ``envs.transport.env.ACTION_MODES``; a test checks they agree),
+one robot's full-forward action: torque mode's (right, left) wheel torques both at +tau_max, or
+velocity mode's (v, omega) set-point at +v_max with no turning. Kept here rather than imported so
+that this module loads no simulator (``envs.transport.env`` pulls in pymunk)."""
+
+
+class ForwardPolicy:
+    """Every robot full forward on every step, whatever it observes: ``FORWARD_ACTIONS[action_mode]``
+    per agent (float32 (n_agents, 2)). An anchor for what blind pushing achieves."""
+
+    def __init__(self, action_mode: str, n_agents: int = 3):
+        if action_mode not in FORWARD_ACTIONS:
+            raise ValueError(f"ForwardPolicy.action_mode must be one of {', '.join(FORWARD_ACTIONS)}, "
+                             f"got {action_mode!r}")
+        self.action_mode = action_mode
+        self.n_agents = n_agents
+        self._actions = np.tile(np.asarray(FORWARD_ACTIONS[action_mode], dtype=np.float32), (n_agents, 1))
+
+    def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        return self._actions.copy(), state
+
+
+class ZeroPolicy:
+    """All-zero actions (float32 (n_agents, 2)): zero wheel torques in torque mode, a zero (v, omega)
+    set-point in velocity mode; robots that start at rest stay (nearly) still. An anchor for what
+    doing nothing scores."""
+
+    def __init__(self, n_agents: int = 3):
+        self.n_agents = n_agents
+
+    def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        return np.zeros((self.n_agents, 2), dtype=np.float32), state

@@ -1,4 +1,5 @@
-"""One evaluation command for every policy (expert, random, and learned ones with --model).
+"""One evaluation command for every policy: the fixed ones (``FIXED_POLICIES``: expert, random,
+forward, zero) and learned ones with --model.
 
     python -m experiments.evaluate --policy expert --scenario paper_concave --episodes 20 --seed 0 \\
         --out results.json [--render run.gif] [--action-mode torque]
@@ -8,6 +9,8 @@
         [--action-mode torque] [--max-steps 500] --out r.json
     python -m experiments.evaluate --policy expert --scenario random --episodes 50 \\
         --randomization default --out dr.json
+    python -m experiments.evaluate --policy forward --scenario paper_convex --episodes 1 \\
+        --action-mode velocity --out anchor.json
 
 Episode i is reset with seed ``--seed + i`` (with ``--scenario random`` that draws scenario i).
 Every policy goes through the project's one episode loop (``controllers.rollout``) and answers
@@ -15,7 +18,8 @@ Every policy goes through the project's one episode loop (``controllers.rollout`
 
 The JSON written to ``--out`` (all times in seconds, lengths in metres):
 
-* ``episodes``, ``success_rate``, ``mean_episode_time_s``;
+* ``episodes``, ``success_rate``, ``mean_goal_distance_covered`` (the mean over episodes of
+  ``goal_distance_covered``, below), ``mean_episode_time_s``;
 * ``mean_tracking_rmse_m``: the mean over episodes of each episode's RMS position error of all
   robots to their reference during the transport phase (null for policies with no
   reference, or none that reached transport), ``max_tracking_error_m`` (the largest such
@@ -27,11 +31,14 @@ The JSON written to ``--out`` (all times in seconds, lengths in metres):
   (the only non-deterministic figure);
 * ``per_episode``: the same fields per episode plus ``seed``, ``scenario``, ``kind`` (object
   family), ``obstacles`` (count), ``bends`` (of the random generator's corridor: 1 = a turning
-  case), ``steps``, ``final_goal_distance_m``, ``replans`` (expert), and ``phase`` (expert, at
-  the end);
+  case), ``steps``, ``initial_goal_distance_m`` and ``final_goal_distance_m`` (d0 and d_end: the
+  object centroid's distance to the goal at the reset and at the episode's end),
+  ``goal_distance_covered`` = (d0 - d_end) / d0 (the fraction of the way to the goal the object
+  came: at least 1 - goal_tolerance / d0 on success, 0 where it did not move, negative where
+  it ended farther away than it started), ``replans`` (expert), and ``phase`` (expert, at the end);
 * ``policy``, ``scenario``, ``action_mode``, ``seed``, ``command``, ``model`` (the ``--model``
   path or null) and ``task`` (a learned model's training task, ``transport`` or ``track``;
-  null for expert and random);
+  null for the fixed policies);
 * with ``--randomization NAME`` only (domain randomization, a preset of
   ``envs.transport.randomization.RANDOMIZATION_PRESETS``: ``default``): ``randomization`` (the
   name) at the top, and per episode ``randomization``, the episode's drawn true values (the
@@ -84,8 +91,10 @@ from envs.transport.env import ACTION_MODES
 from envs.transport.randomization import RANDOMIZATION_PRESETS
 from envs.transport.scenario_spec import ScenarioSpecError, resolve_scenario
 
-FIXED_POLICIES = ("expert", "random")
-"""Policies that do not learn (no model, no task): the paper's expert and uniform random actions."""
+FIXED_POLICIES = ("expert", "random", "forward", "zero")
+"""Policies that do not learn (no model, no task): the paper's expert and the anchors of
+``controllers.policy``: uniform random actions, every robot full forward (``ForwardPolicy``, in
+the env's action mode) and all-zero actions (``ZeroPolicy``)."""
 LEARNED_POLICIES = LOADABLE_ALGOS
 """Policies that load a ``--model`` (``baselines.policies.LearnedPolicy``): ``baselines.train``'s
 ``ALGOS`` and SB3's algorithms (``SB3_ALGOS``: ppo, a2c, sac, td3, ddpg)."""
@@ -114,6 +123,14 @@ def make_policy(name: str | None, env, seed: int, model: pathlib.Path | None, ta
         from controllers.policy import RandomPolicy
 
         return RandomPolicy(np.random.default_rng(seed))  # reseeded per episode by run_episode
+    if name == "forward":
+        from controllers.policy import ForwardPolicy
+
+        return ForwardPolicy(env.unwrapped.action_mode)
+    if name == "zero":
+        from controllers.policy import ZeroPolicy
+
+        return ZeroPolicy()
     if name in LEARNED_POLICIES or (name is None and model is not None):
         from baselines.policies import LearnedPolicy
         from baselines.train import ConfigError
@@ -159,6 +176,7 @@ def run_episode(env, policy, seed: int, frames: list | None = None, frame_every:
     ref_errors = np.asarray(ref_errors) if ref_errors else None
     sc = env.unwrapped.scenario
     drawn = {"randomization": dict(start.randomization)} if randomization else {}
+    initial, final = goal_distance(start), goal_distance(end)  # initial > goal_tolerance > 0 (scenario check)
     return {
         "seed": seed,
         "scenario": sc.name,
@@ -168,7 +186,9 @@ def run_episode(env, policy, seed: int, frames: list | None = None, frame_every:
         "success": run.success,
         "episode_time_s": end.time,
         "steps": steps,
-        "final_goal_distance_m": float(np.hypot(*(end.goal - end.object_pose[:2]))),
+        "initial_goal_distance_m": initial,
+        "final_goal_distance_m": final,
+        "goal_distance_covered": (initial - final) / initial,
         "tracking_rmse_m": float(np.sqrt(np.mean(errors**2))) if tracked else None,
         "max_tracking_error_m": float(errors.max()) if tracked else None,
         "reference_rmse_m": float(np.sqrt(np.mean(ref_errors**2))) if ref_errors is not None else None,
@@ -180,6 +200,11 @@ def run_episode(env, policy, seed: int, frames: list | None = None, frame_every:
     }
 
 
+def goal_distance(snapshot) -> float:
+    """The distance from the object's centroid to the goal in ``snapshot`` [m]."""
+    return float(np.hypot(*(snapshot.goal - snapshot.object_pose[:2])))
+
+
 def summarise(per_episode: list[dict]) -> dict:
     """Aggregate figures over episodes (tracking figures over the episodes that have them)."""
     rmse = [e["tracking_rmse_m"] for e in per_episode if e["tracking_rmse_m"] is not None]
@@ -188,6 +213,7 @@ def summarise(per_episode: list[dict]) -> dict:
     return {
         "episodes": len(per_episode),
         "success_rate": float(np.mean([e["success"] for e in per_episode])),
+        "mean_goal_distance_covered": float(np.mean([e["goal_distance_covered"] for e in per_episode])),
         "mean_episode_time_s": float(np.mean([e["episode_time_s"] for e in per_episode])),
         "mean_tracking_rmse_m": float(np.mean(rmse)) if rmse else None,
         "mean_reference_rmse_m": float(np.mean(ref)) if ref else None,
@@ -279,15 +305,17 @@ def _model_action_mode(model: pathlib.Path | None) -> str:
 
 def format_table(results: dict) -> str:
     """A readable per-episode table and the summary line."""
-    head = f"{'ep':>3} {'seed':>5} {'kind':<8} {'ok':<3} {'time_s':>7} {'rmse_mm':>8} {'max_mm':>7} {'coll':>4} {'ctl_ms':>6}"
+    head = (f"{'ep':>3} {'seed':>5} {'kind':<8} {'ok':<3} {'cover':>6} {'time_s':>7} {'rmse_mm':>8} {'max_mm':>7} "
+            f"{'coll':>4} {'ctl_ms':>6}")
     lines = [head, "-" * len(head)]
     mm = lambda x: "-" if x is None else f"{1e3 * x:.1f}"
     for i, e in enumerate(results["per_episode"]):
-        lines.append(f"{i:>3} {e['seed']:>5} {e['kind']:<8} {'yes' if e['success'] else 'no':<3} {e['episode_time_s']:>7.1f} "
-                     f"{mm(e['tracking_rmse_m']):>8} {mm(e['max_tracking_error_m']):>7} {e['collisions']:>4} {e['mean_control_ms']:>6.2f}")
+        lines.append(f"{i:>3} {e['seed']:>5} {e['kind']:<8} {'yes' if e['success'] else 'no':<3} "
+                     f"{e['goal_distance_covered']:>6.2f} {e['episode_time_s']:>7.1f} {mm(e['tracking_rmse_m']):>8} {mm(e['max_tracking_error_m']):>7} {e['collisions']:>4} {e['mean_control_ms']:>6.2f}")
     lines.append("-" * len(head))
     lines.append(f"{results['policy']} on {results['scenario']} ({results['action_mode']}): success "
-                 f"{results['success_rate']:.2f} over {results['episodes']} episodes, mean time {results['mean_episode_time_s']:.1f} s, "
+                 f"{results['success_rate']:.2f} over {results['episodes']} episodes, goal distance covered "
+                 f"{results['mean_goal_distance_covered']:.2f}, mean time {results['mean_episode_time_s']:.1f} s, "
                  f"tracking RMSE {mm(results['mean_tracking_rmse_m'])} mm, collisions {results['collisions']}, "
                  f"control {results['mean_control_ms']:.2f} ms/step")
     return "\n".join(lines)

@@ -6,15 +6,22 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 import yaml
 
+from controllers.policy import FORWARD_ACTIONS, ForwardPolicy, ZeroPolicy
+from controllers.rollout import StepLimit, rollout
+from envs import transport_v1
+from envs.transport.env import ACTION_MODES
+from envs.transport.params import PAPER_ROBOT
 from experiments import evaluate
 
-TOP = {"episodes", "success_rate", "mean_episode_time_s", "mean_tracking_rmse_m", "max_tracking_error_m",
+TOP = {"episodes", "success_rate", "mean_goal_distance_covered", "mean_episode_time_s", "mean_tracking_rmse_m", "max_tracking_error_m",
        "mean_reference_rmse_m", "collisions", "mean_control_ms", "per_episode", "policy", "scenario", "action_mode",
        "seed", "command", "model", "task"}
-EPISODE = {"seed", "scenario", "kind", "obstacles", "bends", "success", "episode_time_s", "steps", "final_goal_distance_m",
+EPISODE = {"seed", "scenario", "kind", "obstacles", "bends", "success", "episode_time_s", "steps", "initial_goal_distance_m",
+           "final_goal_distance_m", "goal_distance_covered",
            "tracking_rmse_m", "max_tracking_error_m", "reference_rmse_m", "collisions", "mean_control_ms", "replans",
            "phase"}
 
@@ -44,6 +51,11 @@ def test_expert_results_follow_the_schema(tmp_path):
     assert res["mean_episode_time_s"] == pytest.approx(ep["steps"] * 0.1)
     assert isinstance(res["collisions"], int) and res["mean_control_ms"] > 0
     assert ep["scenario"] == "paper_concave" and ep["phase"] == "transport"
+    # success: the centroid ended inside the 0.1 m goal tolerance, so nearly all the way was covered
+    d0, d_end = ep["initial_goal_distance_m"], ep["final_goal_distance_m"]
+    assert d0 > 1.0 and d_end <= 0.1 and ep["goal_distance_covered"] == pytest.approx((d0 - d_end) / d0)
+    assert 1 - 0.1 / d0 <= ep["goal_distance_covered"] <= 1.0
+    assert res["mean_goal_distance_covered"] == ep["goal_distance_covered"]
 
 
 @pytest.mark.slow
@@ -91,6 +103,9 @@ def test_scenario_file_and_render(tmp_path):
     (["--policy", "expert", "--seed", "-1"], "--seed must be >= 0"),
     (["--policy", "expert", "--render", "run.txt"], "must be a .gif"),
     (["--policy", "random", "--model", "tests/conftest.py"], "takes none"),
+    (["--policy", "forward", "--model", "tests/conftest.py"], "policy 'forward' takes none"),
+    (["--policy", "zero", "--model", "tests/conftest.py"], "policy 'zero' takes none"),
+    (["--policy", "forward", "--model", "x.zip"], "is not a file"),
 ])
 def test_bad_arguments_give_one_line_and_exit_2(tmp_path, capsys, args, message):
     code = evaluate.main([*args, "--out", str(tmp_path / "x.json"), "--quiet"])
@@ -121,6 +136,84 @@ def test_random_policy_episodes_are_reproducible_on_their_own(tmp_path):
     _, one = run(tmp_path, "--policy", "random", "--scenario", "paper_convex", "--episodes", "1", "--seed", "6",
                  name="one.json")
     assert without_timing(two)["per_episode"][1] == without_timing(one)["per_episode"][0]
+
+
+# ------------------------------------------------------------------ the anchors: forward and zero
+def _displacements(mode: str, policy, steps: int):
+    """Each robot's displacement along and across its initial heading [m], its heading change
+    [rad] and its final forward speed [m/s] after ``steps`` steps of ``policy`` on paper_convex."""
+    env = transport_v1.parallel_env(scenario="paper_convex", action_mode=mode)
+    run = rollout(env, policy, 0, [StepLimit(steps)])
+    env.close()
+    start, end = run.start.robot_poses, run.end.robot_poses
+    dx, dy = (end[:, :2] - start[:, :2]).T
+    c, s = np.cos(start[:, 2]), np.sin(start[:, 2])
+    assert not run.end.robot_object_contact.any() and run.end.collisions == 0  # free driving only
+    return dx * c + dy * s, -dx * s + dy * c, end[:, 2] - start[:, 2], run.end.robot_velocities[:, 0]
+
+
+def test_forward_policy_drives_every_robot_straight_ahead_in_both_modes():
+    robot = PAPER_ROBOT
+    # velocity mode, (v, omega) = (1, 0): the servo holds v_max = 0.08 m/s, no turn
+    t = 3.0
+    along, across, turn, speed = _displacements("velocity", ForwardPolicy("velocity"), 30)
+    assert np.all((0.95 * robot.v_max * t < along) & (along <= robot.v_max * t))  # 0.2375 of 0.24 m
+    assert np.abs(across).max() < 1e-6 and np.abs(turn).max() < 1e-6
+    assert speed == pytest.approx(robot.v_max, rel=1e-3)
+    # torque mode, (right, left) = (1, 1): both wheels at tau_max, towards the motor curve's top speed
+    t = 1.0
+    along, across, turn, speed = _displacements("torque", ForwardPolicy("torque"), 10)
+    assert np.all((0.5 * robot.top_speed * t < along) & (along <= robot.top_speed * t))  # 0.53 of 0.70 m
+    assert np.abs(across).max() < 1e-6 and np.abs(turn).max() < 1e-6
+    assert np.all((0.9 * robot.top_speed < speed) & (speed <= robot.top_speed))
+
+
+@pytest.mark.parametrize("mode", ACTION_MODES)
+def test_zero_policy_leaves_the_robots_still(mode):
+    along, across, turn, speed = _displacements(mode, ZeroPolicy(), 30)
+    assert max(np.abs(along).max(), np.abs(across).max(), np.abs(turn).max(), np.abs(speed).max()) < 1e-6
+
+
+def test_anchor_actions_and_bad_action_mode():
+    assert set(FORWARD_ACTIONS) == set(ACTION_MODES)  # one entry per env action mode
+    torque, _ = ForwardPolicy("torque").predict(np.zeros((3, 71), np.float32))
+    velocity, state = ForwardPolicy("velocity").predict(np.zeros((3, 71), np.float32), state="kept")
+    zero, _ = ZeroPolicy().predict(np.zeros((3, 71), np.float32))
+    assert torque.dtype == velocity.dtype == zero.dtype == np.float32 and state == "kept"
+    assert torque.tolist() == [[1.0, 1.0]] * 3 and velocity.tolist() == [[1.0, 0.0]] * 3
+    assert zero.tolist() == [[0.0, 0.0]] * 3
+    with pytest.raises(ValueError, match=r"ForwardPolicy\.action_mode must be one of torque, velocity, got 'thrust'"):
+        ForwardPolicy("thrust")
+
+
+@pytest.mark.parametrize("policy", ["forward", "zero"])
+def test_anchor_cli_writes_the_goal_distance_covered_of_the_env(tmp_path, policy):
+    """The JSON's d0, d_end and (d0 - d_end) / d0 against the same 40 steps stepped by hand."""
+    steps, mode = 40, "torque"  # 40 torque steps forward: the robots reach the object and push it
+    code, res = run(tmp_path, "--policy", policy, "--scenario", "paper_convex", "--episodes", "1",
+                    "--action-mode", mode, "--max-steps", str(steps))
+    assert code == 0 and set(res) == TOP and res["policy"] == policy and res["model"] is None
+    ep = res["per_episode"][0]
+    assert set(ep) == EPISODE and ep["steps"] == steps and ep["success"] is False
+    assert ep["tracking_rmse_m"] is None and ep["replans"] is None
+
+    env = transport_v1.parallel_env(scenario="paper_convex", action_mode=mode)
+    env.reset(seed=0)
+    goal = np.array(env.unwrapped.scenario.goal)
+    d0 = np.linalg.norm(goal - env.unwrapped.snapshot().object_pose[:2])
+    action = np.array([1.0, 1.0] if policy == "forward" else [0.0, 0.0], np.float32)
+    for _ in range(steps):
+        env.step({agent: action for agent in env.agents})
+    d_end = np.linalg.norm(goal - env.unwrapped.snapshot().object_pose[:2])
+    env.close()
+    assert ep["initial_goal_distance_m"] == pytest.approx(d0, abs=1e-12)
+    assert ep["final_goal_distance_m"] == pytest.approx(d_end, abs=1e-12)
+    assert ep["goal_distance_covered"] == pytest.approx((d0 - d_end) / d0, abs=1e-12)
+    assert res["mean_goal_distance_covered"] == ep["goal_distance_covered"]
+    if policy == "forward":
+        assert ep["goal_distance_covered"] > 0.005  # the object was pushed
+    else:
+        assert ep["goal_distance_covered"] == 0.0 and d_end == d0  # nothing moved
 
 
 # ------------------------------------------------------------------ plain SB3 zips (no config.yml)
