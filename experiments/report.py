@@ -9,8 +9,9 @@ plots with a line on how to read each:
 * ``learning_<scenario>_<task>.png``: SB3's periodic evaluations during training
   (``models/<unit>/eval/evaluations.npz``): success rate and mean return against timesteps,
   mean over training seeds with the seeds' min-max band;
-* ``success_rates.png``: the success rate with its 95 % interval per scenario and task,
-  expert first, then the learned policies, then random;
+* ``success_rates.png``: the success rate with its 95 % interval per scenario and task, and
+  the mean goal distance covered as a marker, expert first, then the learned policies, then the
+  anchors (random, forward, zero);
 * ``trajectories_<scenario>.png``: the first evaluation episode of the expert and of the best
   learned policy (highest success rate, then shortest mean episode time; the lowest training
   seed's model) on the same axes;
@@ -45,7 +46,9 @@ from .plots import draw_outline, draw_world, figure_module, frame_arena, object_
 
 POLICY_COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:pink", "tab:olive",
                   "tab:cyan", "tab:red")
-"""Line colours of the learned policies, in config order (expert black, random grey)."""
+"""Line colours of the learned policies, in config order (the fixed ones: ``FIXED_COLOURS``)."""
+FIXED_COLOURS = {"expert": "black", "random": "0.6", "forward": "0.4", "zero": "0.8"}
+"""Colours of the fixed policies (``FIXED_POLICIES``): the expert black, the anchors grey."""
 
 
 @dataclasses.dataclass
@@ -120,21 +123,25 @@ def _markdown(exp, run_dir: pathlib.Path, rows: list[dict], sections: list[Secti
     lines += ["## Summary", "",
               "Success rate with its 95 % interval (learned policies with two or more training seeds: the mean of "
               "the seeds' rates and Student's t interval over seeds, or the pooled episodes' Wilson interval when "
-              "every seed has the same rate; otherwise the pooled episodes' rate and Wilson interval). Mean episode time in simulated seconds (400 s = timed out); tracking RMSE: robot position "
+              "every seed has the same rate; otherwise the pooled episodes' rate and Wilson interval). Goal distance "
+              "covered: the mean fraction (d0 - d_end) / d0 of the object's start distance to the goal that it came "
+              "(1 at the goal, 0 unmoved, negative pushed away), with Student's t 95 % interval in the same way (over "
+              "seeds, else over the pooled episodes; none for a single episode). Mean episode time in simulated seconds (400 s = timed out); tracking RMSE: robot position "
               "error to the planner's reference during transport (policies with a reference that reached transport); "
               "reference RMSE: the same over every step with a reference, approach included (the track task's "
               "figure, comparable between the expert's controllers and a learned one); collisions: "
-              "summed over all evaluation episodes; training steps and wall time: per training seed. The expert "
-              "and random policy have no task: their row repeats under each task.", ""]
+              "summed over all evaluation episodes; training steps and wall time: per training seed. The fixed "
+              "policies (expert, random, forward, zero) have no task: their row repeats under each task.", ""]
     if rows:
-        lines.append("| policy | scenario | task | success (95 % CI) | mean episode time | tracking RMSE | reference RMSE "
-                     "| collisions | training steps | training wall time |")
-        lines.append("|---|---|---|---|---|---|---|---|---|---|")
+        lines.append("| policy | scenario | task | success (95 % CI) | goal distance covered (95 % CI) | mean episode time "
+                     "| tracking RMSE | reference RMSE | collisions | training steps | training wall time |")
+        lines.append("|---|---|---|---|---|---|---|---|---|---|---|")
         for row in _grouped(exp, rows):
             lo, hi = row["success_ci95"]
             lines.append(" | ".join([
                 f"| {row['policy']}", row["scenario"], row["task"],
                 f"{row['success_rate']:.2f} [{lo:.2f}, {hi:.2f}]",
+                _covered_text(row),
                 f"{row['mean_episode_time_s']:.1f} s",
                 _mm(row.get("tracking_rmse_m")),
                 _mm(row.get("reference_rmse_m")),
@@ -168,16 +175,26 @@ def _count(n: int, noun: str) -> str:
     return f"{n} {noun}" + ("" if n == 1 else "s")
 
 
+def _covered_text(row: dict) -> str:
+    """A summary row's goal distance covered with its interval ("–" for evaluations without it)."""
+    mean, ci = row.get("mean_goal_distance_covered"), row.get("goal_distance_covered_ci95")
+    if mean is None:
+        return "–"
+    return f"{mean:.2f}" if ci is None else f"{mean:.2f} [{ci[0]:.2f}, {ci[1]:.2f}]"
+
+
 def _mm(metres) -> str:
     return "–" if metres is None else f"{1e3 * metres:.1f} mm"
 
 
 def _grouped(exp, rows: list[dict]) -> list[dict]:
-    """Rows by scenario and task (config order), expert first, learned in config order, random last."""
+    """Rows by scenario and task (config order), expert first, learned in config order, then the
+    anchors in ``FIXED_POLICIES`` order (random, forward, zero)."""
     scen = {s.label: i for i, s in enumerate(exp.scenarios)}
     task = {t: i for i, t in enumerate(exp.tasks)}
     order = {p.label: i for i, p in enumerate(exp.policies)}
-    rank = lambda r: 0 if r["algo"] == "expert" else 2 if r["algo"] == "random" else 1
+    anchor = {name: 1 + i for i, name in enumerate(FIXED_POLICIES) if name != "expert"}
+    rank = lambda r: 0 if r["algo"] == "expert" else anchor.get(r["algo"], 1)
     return sorted(rows, key=lambda r: (scen.get(r["scenario"], 99), task.get(r["task"], 99), rank(r),
                                        order.get(r["policy"], 99)))
 
@@ -276,11 +293,8 @@ def _learned(exp) -> list:
 
 def _colour(exp, label: str) -> str:
     for p in exp.policies:
-        if p.label == label:
-            if p.name == "expert":
-                return "black"
-            if p.name == "random":
-                return "0.6"
+        if p.label == label and p.name in FIXED_COLOURS:
+            return FIXED_COLOURS[p.name]
     labels = [p.label for p in _learned(exp)]
     return POLICY_COLOURS[labels.index(label) % len(POLICY_COLOURS)] if label in labels else "0.3"
 
@@ -397,9 +411,14 @@ def _success_bars(exp, run_dir, rows, results, section: Section) -> None:
                         fmt="none", ecolor="black", capsize=4, linewidth=1.2)
             for k, r in enumerate(group):
                 ax.annotate(f"{r['success_rate']:.2f}", (k, 1.02), ha="center", va="bottom", fontsize=8)
+            covered = [(k, r["mean_goal_distance_covered"]) for k, r in enumerate(group)
+                       if r.get("mean_goal_distance_covered") is not None]
+            if covered:
+                ax.scatter(*zip(*covered), marker="D", s=22, facecolor="white", edgecolor="black", zorder=3)
             ax.set_xticks(x, [r["policy"] for r in group], rotation=30, ha="right", fontsize=8)
-            ax.set_ylim(0, 1.15)
-            ax.set_ylabel("success rate")
+            ax.set_ylim(min([0.0] + [c - 0.05 for _, c in covered]), 1.15)
+            ax.set_ylabel("success rate (bar), goal distance\ncovered (diamond)" if covered else "success rate",
+                          fontsize=8 if covered else None)
             ax.set_title(f"{sc.label} ({_count(len(sc.seeds), 'episode')}), task {task}", fontsize=9)
             ax.grid(True, axis="y", alpha=0.3)
             if not group:
@@ -410,8 +429,10 @@ def _success_bars(exp, run_dir, rows, results, section: Section) -> None:
         "success rates", "success_rates.png",
         "one panel per scenario (rows) and task (columns); a bar is a policy's success rate over the evaluation "
         "episodes (learned policies: the mean over training seeds; the value is printed above), the whiskers its "
-        "95 % interval as in the summary table. Expert first, random last; the expert's and random policy's bars "
-        "repeat in every task column."))
+        "95 % interval as in the summary table; the white diamond is the mean goal distance covered (the "
+        "fraction of the object's start distance to the goal that it came, same axis). Expert first, then the "
+        "learned policies, then the anchors (random, forward, zero); the fixed policies' bars repeat in every task "
+        "column."))
 
 
 # ---------------------------------------------------------------------- 3. trajectories

@@ -15,7 +15,7 @@ scenarios:                       # built-in names, scenario YAML paths, or rando
 tasks: [transport, track]        # the benchmark tasks (baselines.tasks.TASKS)
 policies:
   - expert                       # the paper's method (the SMC on the planner's references)
-  - random
+  - random                       # anchors: random, forward (every robot full forward), zero
   - {name: ppo, timesteps: 20000}                    # learned: name, timesteps required
   - {name: ppo, wrapper: shared, label: ppo_shared, timesteps: 20000, tasks: [transport],
      hyperparams: my_ppo.yml}
@@ -29,8 +29,9 @@ is resolved as every command's ``--scenario`` is (``envs.transport.scenario_spec
 file must exist and load.
 Learned policies are trained on the scenario they are evaluated on (``random``: on random
 scenarios from the training seeds, which never overlap evaluation seeds; see
-``baselines.train``). The expert and random policy do not learn and have no task: they are
-evaluated once per scenario, and their row is repeated for every task.
+``baselines.train``). The fixed policies (``experiments.evaluate.FIXED_POLICIES``: expert,
+random, forward, zero) do not learn and have no task: they are evaluated once per scenario, and
+their row is repeated for every task.
 
 ## The run folder (default ``runs/<name>-<YYYYmmdd-HHMMSS>/``)
 
@@ -222,8 +223,8 @@ def write_results(exp: Experiment, run_dir: pathlib.Path, plots: bool = True) ->
     results = {p.stem: json.loads(p.read_text()) for p in sorted((run_dir / "evals").glob("*.json"))}
     buf = io.StringIO()
     fields = ["unit", "policy", "algo", "wrapper", "scenario", "task", "training_seed", "seed", "kind", "success",
-              "episode_time_s", "steps", "final_goal_distance_m", "tracking_rmse_m", "max_tracking_error_m",
-              "reference_rmse_m", "collisions", "replans"]
+              "goal_distance_covered", "episode_time_s", "steps", "initial_goal_distance_m", "final_goal_distance_m",
+              "tracking_rmse_m", "max_tracking_error_m", "reference_rmse_m", "collisions", "replans"]
     writer = csv.DictWriter(buf, fieldnames=fields, extrasaction="ignore", lineterminator="\n")
     writer.writeheader()
     for uid, r in results.items():

@@ -112,6 +112,13 @@ def test_tiny_config_end_to_end_and_a_report_that_survives_missing_files(tmp_pat
             assert r["units"] == [f"ppo-transport-{r['scenario']}-s0"]
     expert = by[("paper_convex", "transport", "expert")]
     assert expert["success_rate"] == 1.0 and 0.0 < expert["tracking_rmse_m"] < 0.05
+    # goal distance covered: one episode has no interval, two get the t interval of the pooled episodes
+    covered = json.loads((out / "evals" / "expert-paper_convex.json").read_text())["per_episode"][0]["goal_distance_covered"]
+    assert expert["mean_goal_distance_covered"] == covered > 0.9 and expert["goal_distance_covered_ci95"] is None
+    on_random = by[("random", "transport", "random")]
+    values = [e["goal_distance_covered"] for e in json.loads((out / "evals" / "random-random.json").read_text())["per_episode"]]
+    assert on_random["mean_goal_distance_covered"] == pytest.approx(np.mean(values))
+    assert on_random["goal_distance_covered_ci95"] == pytest.approx(list(t_interval(values, low=-math.inf)))
     assert by[("random", "transport", "expert")]["success_rate"] == 1.0  # random scenarios 0 and 1 (docs: 1.00 on 0-99)
     assert by[("random", "transport", "random")]["success_rate"] == 0.0
     assert by[("random", "transport", "random")]["tracking_rmse_m"] is None
@@ -155,6 +162,7 @@ def test_tiny_config_end_to_end_and_a_report_that_survives_missing_files(tmp_pat
     table = [line for line in report.splitlines() if re.match(r"\| (expert|random|ppo) \|", line)]
     assert len(table) == len(rows)
     assert "| expert | paper_convex | transport | 1.00 [" in report
+    assert f"| expert | paper_convex | transport | 1.00 [{expert['success_ci95'][0]:.2f}, 1.00] | {covered:.2f} |" in report
     assert report.count("*How to read:*") == len(plots)
     assert not list(out.rglob("*.tmp"))
 
@@ -170,6 +178,46 @@ def test_tiny_config_end_to_end_and_a_report_that_survives_missing_files(tmp_pat
     assert "paper_convex: no expert trajectory" in report and "random: no expert trajectory" in report
     assert re.search(r"no evaluations\.npz .*: ppo \(random, transport\)", report)
     assert "paper_convex: no tracking errors" in report and "random: no tracking errors" in report
+
+
+@pytest.mark.slow
+def test_forward_and_zero_anchors_run_as_fixed_policies(tmp_path):
+    """forward and zero in a config's policies: evaluated once per scenario with no training, in
+    the config's action mode (velocity: forward drives at v_max), their rows after the expert."""
+    config = fixed_config(tmp_path, scenarios=["paper_convex"], policies=["zero", "forward", "expert"],
+                          action_mode="velocity")
+    exp = runner.load_config(config)
+    assert [p.fixed for p in exp.policies] == [True, True, True]
+    out = tmp_path / "run"
+    assert runner.main([str(config), "--out", str(out), "--quiet"]) == 0
+    assert sorted(p.name for p in (out / "evals").glob("*.json")) == [
+        "expert-paper_convex.json", "forward-paper_convex.json", "zero-paper_convex.json"]
+    assert not (out / "models").exists() or not any((out / "models").iterdir())
+    rows = {r["policy"]: r for r in json.loads((out / "summary.json").read_text())}
+    for name in ("forward", "zero"):
+        row = rows[name]
+        assert set(row) == set(SUMMARY_KEYS) and row["algo"] == name and row["wrapper"] is None
+        assert row["training_steps"] is None and row["seeds"] == [] and row["units"] == [f"{name}-paper_convex"]
+        assert row["success_rate"] == 0.0 and row["success_ci95"] == pytest.approx(list(wilson_interval(0, 1)))
+        assert row["goal_distance_covered_ci95"] is None  # one episode
+        result = json.loads((out / "evals" / f"{name}-paper_convex.json").read_text())
+        assert result["action_mode"] == "velocity" and result["per_episode"][0]["steps"] == 4000  # timed out
+        assert row["mean_goal_distance_covered"] == result["per_episode"][0]["goal_distance_covered"]
+    assert rows["zero"]["mean_goal_distance_covered"] == 0.0
+    with np.load(out / "evals" / "forward-paper_convex.traj.npz") as traj:
+        start, later = traj["robot_poses"][0], traj["robot_poses"][30]
+    along = np.sum((later[:, :2] - start[:, :2]) * np.stack([np.cos(start[:, 2]), np.sin(start[:, 2])], 1), axis=1)
+    assert along == pytest.approx(0.2375, abs=2e-3)  # 3 s at the 0.08 m/s set-point, less the servo's rise
+    with np.load(out / "evals" / "zero-paper_convex.traj.npz") as traj:
+        assert np.abs(traj["robot_poses"] - traj["robot_poses"][0]).max() < 1e-6
+    # REPORT.md: expert first, then the anchors in FIXED_POLICIES order; the covered column beside success
+    report = (out / "REPORT.md").read_text()
+    table = [line.split(" | ")[0] for line in report.splitlines() if re.match(r"\| (expert|forward|zero) \|", line)]
+    assert table == ["| expert", "| forward", "| zero"]
+    assert f"| zero | paper_convex | transport | 0.00 [0.00, {wilson_interval(0, 1)[1]:.2f}] | 0.00 |" in report
+    lines = read_csv(out / "episodes.csv")
+    assert {e["unit"]: float(e["goal_distance_covered"]) for e in lines} == {
+        f"{p}-paper_convex": rows[p]["mean_goal_distance_covered"] for p in ("expert", "forward", "zero")}
 
 
 def test_resume_needs_the_same_config_and_a_new_run_an_empty_folder(tmp_path, capsys):
@@ -298,6 +346,10 @@ def test_t_interval_known_values():
     assert t_interval([0.7, 0.7, 0.7]) == pytest.approx((0.7, 0.7))
     low, high = t_interval([0.9, 1.0, 1.0, 1.0])
     assert high == 1.0 and low == pytest.approx(0.975 - 3.182 * 0.05 / 2)
+    # other bounds: not clipped below with low=-inf (a covered fraction can be negative)
+    assert t_interval([0.4, 0.5, 0.6], low=-math.inf, high=1.0) == pytest.approx(t_interval([0.4, 0.5, 0.6]))
+    low, high = t_interval([-0.2, 0.0, 0.2], low=-math.inf)
+    assert (low, high) == pytest.approx((-4.303 * 0.2 / math.sqrt(3), 4.303 * 0.2 / math.sqrt(3)), abs=1e-6)
 
 
 def test_summary_rows_average_over_training_seeds(tmp_path):
@@ -307,8 +359,10 @@ def test_summary_rows_average_over_training_seeds(tmp_path):
         "policies": ["expert", {"name": "ppo", "timesteps": 100, "hyperparams": "ppo_tiny.yml"}],
         "training_seeds": [0, 1]}))
 
-    def unit(successes, rmse=None):
-        episodes = [{"success": s, "episode_time_s": 100.0 + 10 * k, "collisions": k} for k, s in enumerate(successes)]
+    def unit(successes, rmse=None, covered=None):
+        covered = [1.0 if s else -0.1 * k for k, s in enumerate(successes)] if covered is None else covered
+        episodes = [{"success": s, "episode_time_s": 100.0 + 10 * k, "collisions": k, "goal_distance_covered": c}
+                    for k, (s, c) in enumerate(zip(successes, covered))]
         return {"success_rate": float(np.mean(successes)), "mean_tracking_rmse_m": rmse, "mean_reference_rmse_m": rmse,
                 "per_episode": episodes}
 
@@ -327,10 +381,28 @@ def test_summary_rows_average_over_training_seeds(tmp_path):
     assert ppo["episodes"] == 8 and ppo["collisions"] == 2 * (0 + 1 + 2 + 3) and ppo["seeds"] == [0, 1]
     assert ppo["training_steps"] == 160 and ppo["training_wall_s"] == 4.0 and ppo["tracking_rmse_m"] is None
     assert expert["tracking_rmse_m"] == 0.01 and expert["mean_episode_time_s"] == 115.0
+    # goal distance covered: the expert's 4 episodes (1, 1, 1, -0.3) pooled, PPO's 2 seed means
+    # (1 - 0.6) / 4 = 0.1 and (3 - 0.3) / 4 = 0.675 over seeds, clipped at 1 above only
+    assert expert["mean_goal_distance_covered"] == pytest.approx(0.675)
+    assert expert["goal_distance_covered_ci95"] == pytest.approx(list(t_interval([1, 1, 1, -0.3], low=-math.inf)))
+    low, high = expert["goal_distance_covered_ci95"]
+    assert high == 1.0 and low == pytest.approx(0.675 - 3.182 * 0.65 / 2)  # sd 0.65, t(3 dof) = 3.182: below 0
+    assert ppo["mean_goal_distance_covered"] == pytest.approx(0.3875)
+    half = 12.706 * np.std([0.1, 0.675], ddof=1) / math.sqrt(2)
+    assert ppo["goal_distance_covered_ci95"] == pytest.approx([0.3875 - half, 1.0])
     # seeds that agree exactly: not the t interval's zero width, the pooled episodes' Wilson interval
     agreeing = {**results, "ppo-transport-random-s1": unit([True, False, False, False])}
     ppo = {r["policy"]: r for r in summary_rows(exp, tmp_path, agreeing)}["ppo"]
     assert ppo["success_rate"] == 0.25 and ppo["success_ci95"] == pytest.approx(list(wilson_interval(2, 8)))
+    pooled = [1.0, -0.1, -0.2, -0.3] * 2  # equal seed means: the pooled episodes' interval, as for success
+    assert ppo["mean_goal_distance_covered"] == pytest.approx(0.1)
+    assert ppo["goal_distance_covered_ci95"] == pytest.approx(list(t_interval(pooled, low=-math.inf)))
+    # an evaluation written before the figure existed: no value and no interval, the rest as before
+    old = {uid: {**r, "per_episode": [{k: v for k, v in e.items() if k != "goal_distance_covered"}
+                                      for e in r["per_episode"]]} for uid, r in results.items()}
+    expert_old = {r["policy"]: r for r in summary_rows(exp, tmp_path, old)}["expert"]
+    assert expert_old["mean_goal_distance_covered"] is None and expert_old["goal_distance_covered_ci95"] is None
+    assert expert_old["success_ci95"] == expert["success_ci95"]
     del results["ppo-transport-random-s1"]  # a seed not evaluated yet: no row for the policy
     assert [r["policy"] for r in summary_rows(exp, tmp_path, results)] == ["expert"]
 
