@@ -9,7 +9,7 @@ episode began; ``state`` is passed back unchanged by policies that keep their ow
 
 Besides the expert (``controllers.expert``) and the learned policies, three fixed anchors give a
 result table its scale: ``RandomPolicy`` (uniform random actions), ``ForwardPolicy`` (every robot
-full forward) and ``ZeroPolicy`` (every action zero: the robots brake or hold still).
+full forward) and ``ZeroPolicy`` (every action zero).
 """
 
 from __future__ import annotations

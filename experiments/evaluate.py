@@ -311,7 +311,8 @@ def format_table(results: dict) -> str:
     mm = lambda x: "-" if x is None else f"{1e3 * x:.1f}"
     for i, e in enumerate(results["per_episode"]):
         lines.append(f"{i:>3} {e['seed']:>5} {e['kind']:<8} {'yes' if e['success'] else 'no':<3} "
-                     f"{e['goal_distance_covered']:>6.2f} {e['episode_time_s']:>7.1f} {mm(e['tracking_rmse_m']):>8} {mm(e['max_tracking_error_m']):>7} {e['collisions']:>4} {e['mean_control_ms']:>6.2f}")
+                     f"{e['goal_distance_covered']:>6.2f} {e['episode_time_s']:>7.1f} {mm(e['tracking_rmse_m']):>8} "
+                     f"{mm(e['max_tracking_error_m']):>7} {e['collisions']:>4} {e['mean_control_ms']:>6.2f}")
     lines.append("-" * len(head))
     lines.append(f"{results['policy']} on {results['scenario']} ({results['action_mode']}): success "
                  f"{results['success_rate']:.2f} over {results['episodes']} episodes, goal distance covered "

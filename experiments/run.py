@@ -133,7 +133,8 @@ def _eval_unit(unit: Unit, exp: Experiment, run_dir: pathlib.Path) -> str:
     result.update({k: v for k, v in evaluated.items() if k not in ("policy", "scenario", "action_mode", "seed", "model", "task")})
     atomic_write(path.with_name(f"{unit.id}.traj.npz"), _npz_bytes(trajectory))
     atomic_write(path, json.dumps(result, indent=2, allow_nan=False))  # last: marks the unit done
-    return f"success {result['success_rate']:.2f} over {result['episodes']} episodes, mean time {result['mean_episode_time_s']:.1f} s"
+    return (f"success {result['success_rate']:.2f} over {result['episodes']} episodes, goal distance covered "
+            f"{result['mean_goal_distance_covered']:.2f}, mean time {result['mean_episode_time_s']:.1f} s")
 
 
 def _worker_init() -> None:

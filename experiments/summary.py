@@ -41,7 +41,8 @@ import pathlib
 import numpy as np
 
 SUMMARY_KEYS = ("policy", "algo", "wrapper", "scenario", "task", "success_rate", "success_ci95",
-                "mean_goal_distance_covered", "goal_distance_covered_ci95", "mean_episode_time_s", "tracking_rmse_m", "reference_rmse_m", "collisions", "training_steps", "training_wall_s", "seeds", "episodes", "units")
+                "mean_goal_distance_covered", "goal_distance_covered_ci95", "mean_episode_time_s", "tracking_rmse_m",
+                "reference_rmse_m", "collisions", "training_steps", "training_wall_s", "seeds", "episodes", "units")
 _T975 = (12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160, 2.145, 2.131,
          2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042)
 """Student's t 0.975 quantiles for 1..30 degrees of freedom (1.96 beyond)."""
