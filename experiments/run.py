@@ -15,7 +15,7 @@ scenarios:                       # built-in names, scenario YAML paths, or rando
 tasks: [transport, track]        # the benchmark tasks (baselines.tasks.TASKS)
 policies:
   - expert                       # the paper's method (the SMC on the planner's references)
-  - random
+  - random                       # anchors: random, forward (every robot full forward), zero
   - {name: ppo, timesteps: 20000}                    # learned: name, timesteps required
   - {name: ppo, wrapper: shared, label: ppo_shared, timesteps: 20000, tasks: [transport],
      hyperparams: my_ppo.yml}
@@ -31,8 +31,9 @@ file must exist and load.
 Learned policies are trained on the scenario they are evaluated on: every scenario of the
 config, or, when ``timesteps`` maps scenario labels to budgets, those scenarios only. A family
 (``random``, ``push``, ...) is trained on scenarios from the training seeds, which never
-overlap evaluation seeds (see ``baselines.train``). The expert and random policy do not learn and have no task: they are
-evaluated once per scenario, and their row is repeated for every task.
+overlap evaluation seeds (see ``baselines.train``). The fixed policies
+(``experiments.evaluate.FIXED_POLICIES``: expert, random, forward, zero) do not learn and have
+no task: they are evaluated once per scenario, and their row is repeated for every task.
 
 ## The run folder (default ``runs/<name>-<YYYYmmdd-HHMMSS>/``)
 
@@ -135,7 +136,8 @@ def _eval_unit(unit: Unit, exp: Experiment, run_dir: pathlib.Path) -> str:
     result.update({k: v for k, v in evaluated.items() if k not in ("policy", "scenario", "action_mode", "seed", "model", "task")})
     atomic_write(path.with_name(f"{unit.id}.traj.npz"), _npz_bytes(trajectory))
     atomic_write(path, json.dumps(result, indent=2, allow_nan=False))  # last: marks the unit done
-    return f"success {result['success_rate']:.2f} over {result['episodes']} episodes, mean time {result['mean_episode_time_s']:.1f} s"
+    return (f"success {result['success_rate']:.2f} over {result['episodes']} episodes, goal distance covered "
+            f"{result['mean_goal_distance_covered']:.2f}, mean time {result['mean_episode_time_s']:.1f} s")
 
 
 def _worker_init() -> None:
@@ -225,8 +227,8 @@ def write_results(exp: Experiment, run_dir: pathlib.Path, plots: bool = True) ->
     results = {p.stem: json.loads(p.read_text()) for p in sorted((run_dir / "evals").glob("*.json"))}
     buf = io.StringIO()
     fields = ["unit", "policy", "algo", "wrapper", "scenario", "task", "training_seed", "seed", "kind", "success",
-              "episode_time_s", "steps", "final_goal_distance_m", "tracking_rmse_m", "max_tracking_error_m",
-              "reference_rmse_m", "collisions", "replans"]
+              "goal_distance_covered", "episode_time_s", "steps", "initial_goal_distance_m", "final_goal_distance_m",
+              "tracking_rmse_m", "max_tracking_error_m", "reference_rmse_m", "collisions", "replans"]
     writer = csv.DictWriter(buf, fieldnames=fields, extrasaction="ignore", lineterminator="\n")
     writer.writeheader()
     for uid, r in results.items():
