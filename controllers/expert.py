@@ -103,6 +103,12 @@ class ExpertParams:
     can take a second when every candidate fails; a hopeless state is not re-planned every 2 s)."""
     backoff_speed: float = 0.5
     """Back-off speed as a fraction of v_max [-]."""
+    reference_hold: float | None = None
+    """None (default): the paper's time-indexed references. A distance [m]: the reference's
+    clock stops on every step that ends with some robot farther than this from its reference
+    row, so that the reference waits for a lagging robot instead of running away from it (the
+    ``track`` task's training option, ``baselines.tracking``; the expert's own controllers
+    never need it). Keep it below ``stuck_distance``, which still triggers a re-plan."""
 
     def __post_init__(self) -> None:
         get_preset(self.preset)  # validates the name
@@ -114,6 +120,9 @@ class ExpertParams:
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise ValueError(f"ExpertParams.{name} must be finite and > 0, got {value!r}")
+        hold = self.reference_hold
+        if hold is not None and not (isinstance(hold, (int, float)) and math.isfinite(hold) and hold > 0):
+            raise ValueError(f"ExpertParams.reference_hold must be None or finite and > 0 [m], got {hold!r}")
 
 
 class ExpertPolicy:
@@ -155,6 +164,8 @@ class ExpertPolicy:
         position errors to it [m]."""
         self.log: list[dict] = []
         self._phase_start = 0.0
+        self._held = 0.0
+        """Time the reference clock stood still in this phase (``ExpertParams.reference_hold``) [s]."""
         self._no_contact = np.zeros(3)
         self._advance = np.zeros(3)
         self._followers: list[int] = []
@@ -191,7 +202,10 @@ class ExpertPolicy:
             self._calculate(snap)
         rows = self._reference(snap)
         if rows is not None:
-            self.reference_errors.append(np.hypot(*(snap.robot_poses[:, :2] - rows[:, :2]).T))
+            errors = np.hypot(*(snap.robot_poses[:, :2] - rows[:, :2]).T)
+            self.reference_errors.append(errors)
+            if self.params.reference_hold is not None and errors.max() > self.params.reference_hold:
+                self._held += snap.control_dt  # the next step samples the reference where this one did
         return rows
 
     def backoff_command(self, snap: Snapshot) -> tuple[np.ndarray, np.ndarray]:
@@ -234,12 +248,13 @@ class ExpertPolicy:
     def _start(self, phase: str, snap: Snapshot) -> None:
         self.phase = phase
         self._phase_start = snap.time
+        self._held = 0.0
         self._no_contact[:] = 0.0
         self._advance[:] = 0.0
 
     def _reference(self, snap: Snapshot) -> np.ndarray | None:
         p = self.params
-        tau = snap.time - self._phase_start
+        tau = snap.time - self._phase_start - self._held
         if self.phase == "backoff":
             if tau >= min(p.backoff_time * 2.0 ** (self._plan_failures - 1), p.backoff_max):
                 self.phase = "calculate"

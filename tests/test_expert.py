@@ -162,3 +162,26 @@ def test_expert_replans_when_the_object_is_shoved_off_its_reference():
     assert shoved and info["is_success"]
     assert policy.replans >= 1 and any("object drift" in why for _, why in policy.replan_reasons)
     assert len(policy.plans) >= 2
+
+
+@pytest.mark.parametrize("hold", [None, 0.05])
+def test_the_reference_hold_waits_for_a_robot_that_does_not_move(hold):
+    # Robots that never move: the paper's time-indexed approach reference runs away from them;
+    # with reference_hold its clock stops once a robot lags by more than the hold distance.
+    env = transport_v1.parallel_env(scenario="paper_convex", action_mode="velocity")
+    expert = ExpertPolicy(env, ExpertParams(reference_hold=hold))
+    env.reset(seed=0)
+    still = {a: np.zeros(2, np.float32) for a in env.possible_agents}
+    errors = []
+    for _ in range(150):
+        rows = expert.reference(env.unwrapped.snapshot())
+        errors.append(np.hypot(*(env.unwrapped.snapshot().robot_poses[:, :2] - rows[:, :2]).T).max())
+        env.step(still)
+    assert expert.phase == "approach"
+    if hold is None:
+        assert max(errors) > 0.3
+    else:
+        # the clock stops one step after the error passes the hold: at most one step's travel beyond it
+        assert hold < max(errors) <= hold + PAPER_ROBOT.v_max * 0.1 + 1e-9
+    with pytest.raises(ValueError, match="ExpertParams.reference_hold must be None or finite and > 0"):
+        ExpertParams(reference_hold=0.0)
