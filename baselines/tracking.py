@@ -32,24 +32,67 @@ v_w [m/s] and omega_w [rad/s]."""
 
 @dataclasses.dataclass(frozen=True)
 class TrackingWeights:
-    """The tracking penalty added to each agent's reward in the ``track`` task (per step)."""
+    """The ``track`` task's per-agent reward terms (per step), and its two training options.
+
+    The defaults are the task as evaluated: a linear penalty, no bonus, the paper's
+    time-indexed references and no early end. The training options (``terminate_distance``,
+    ``reference_hold``) make a lagging learner's episodes short and its references patient;
+    evaluations leave them off (``for_evaluation``)."""
 
     position: float = 2.0
     """Per metre of the robot's distance to its reference position [1/m]."""
     heading: float = 0.2
     """Per radian of |wrap(theta_w - theta)| [1/rad]."""
+    bonus: float = 0.0
+    """Per step, times exp(-(e / scale)^2) of the robot's position error e: a bounded
+    per-robot tracking reward, ``bonus`` on the reference and almost 0 beyond 2 ``scale`` [-]."""
+    scale: float = 0.1
+    """The bonus's length scale [m] (> 0)."""
+    terminate_distance: float | None = None
+    """Training option: the episode ends (terminated, not a success; ``infos[a]
+    ["tracking_terminated"]``) after a step that leaves some robot farther than this from its
+    reference [m]. None: never."""
+    reference_hold: float | None = None
+    """Training option: the reference generator's ``ExpertParams.reference_hold`` [m] (its
+    clock stops while a robot lags by more). None: the paper's time-indexed references."""
 
     def __post_init__(self) -> None:
-        for field in dataclasses.fields(self):
-            value = getattr(self, field.name)
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
-                raise ValueError(f"TrackingWeights.{field.name} must be finite and >= 0, got {value!r}")
+        for name in ("position", "heading", "bonus", "scale", "terminate_distance", "reference_hold"):
+            value = getattr(self, name)
+            if value is None and name in ("terminate_distance", "reference_hold"):
+                continue
+            positive = name in ("scale", "terminate_distance", "reference_hold")
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and (value > 0 if positive else value >= 0)):
+                kind = "None or finite and > 0" if name in ("terminate_distance", "reference_hold") else \
+                    "finite and > 0" if positive else "finite and >= 0"
+                raise ValueError(f"TrackingWeights.{name} must be {kind}, got {value!r}")
+
+    def for_evaluation(self) -> TrackingWeights:
+        """The same reward without the training options."""
+        return dataclasses.replace(self, terminate_distance=None, reference_hold=None)
+
+    def expert(self, params: ExpertParams) -> ExpertParams:
+        """``params`` with this task's ``reference_hold`` (unchanged when it is None)."""
+        return params if self.reference_hold is None else dataclasses.replace(params, reference_hold=self.reference_hold)
 
     def penalized(self, reward, position, heading):
         """The ``track`` reward: ``reward`` (the team reward) minus ``position`` x the position
-        error [m] minus ``heading`` x the heading error [rad]; scalars or arrays alike (the
-        same float operations in the same order, so one world and a batch agree bit for bit)."""
-        return reward - self.position * position - self.heading * heading
+        error [m] minus ``heading`` x the heading error [rad], plus ``bonus`` x
+        exp(-(position / scale)^2) when the bonus is on; scalars or arrays alike (the same
+        float operations in the same order, so one world and a batch agree bit for bit)."""
+        out = reward - self.position * position - self.heading * heading
+        if self.bonus:  # math.exp per entry: NumPy's vectorised exp may differ in the last bit
+            gauss = np.array([math.exp(-((float(e) / self.scale) ** 2)) for e in np.ravel(position)])
+            out = out + self.bonus * (gauss.reshape(np.shape(position)) if np.ndim(position) else gauss[0])
+        return out
+
+    def lost(self, position) -> bool | np.ndarray:
+        """Whether the step ends the episode early: some robot's ``position`` error (last axis,
+        [m]) beyond ``terminate_distance`` (always False when it is None)."""
+        if self.terminate_distance is None:
+            return np.zeros(np.shape(position)[:-1], dtype=bool) if np.ndim(position) > 1 else False
+        far = np.any(np.asarray(position) > self.terminate_distance, axis=-1)
+        return far if np.ndim(position) > 1 else bool(far)
 
 
 def reference_bounds(p) -> np.ndarray:
@@ -174,12 +217,17 @@ class TrackingParallelEnv(ParallelEnv):
     bounded by ``reference_bounds`` and clipped.
 
     Reward per agent: the base team reward minus ``weights.position`` x its position error [m]
-    minus ``weights.heading`` x its heading error [rad], both to the reference of the new step.
+    minus ``weights.heading`` x its heading error [rad], both to the reference of the new step,
+    plus ``weights.bonus`` x exp(-(error / ``weights.scale``)^2) (``TrackingWeights.penalized``).
     ``infos[a]`` adds ``tracking_error_m`` [m] and ``heading_error_rad`` [rad] (that agent's) and
     ``phase_index`` (int: the planner's phase as its index in ``controllers.expert.PHASES``), so
     every info entry stays a flat number, as in the base env.
 
-    Actions, episode end, seeding: those of the base env (the planner is deterministic).
+    Actions, seeding: those of the base env (the planner is deterministic). Episode end: the base
+    env's, and with ``weights.terminate_distance`` (a training option) also a step that leaves
+    some robot farther than that from its reference: every agent terminated, not a success,
+    ``infos[a]["tracking_terminated"]`` True (the key is present, False otherwise, only with the
+    option). ``weights.reference_hold`` is passed to the planner (``ExpertParams.reference_hold``).
     """
 
     metadata = {"name": "transport_track_v0", "render_modes": ["human", "rgb_array"], "is_parallelizable": True,
@@ -194,7 +242,7 @@ class TrackingParallelEnv(ParallelEnv):
         self.possible_agents = list(env.possible_agents)
         self.agents: list[str] = []
         self.render_mode = env.render_mode
-        self.generator = ReferenceGenerator(env, expert)
+        self.generator = ReferenceGenerator(env, weights.expert(expert))
         self._obs_space = tracking_space(base.observation_layout, self.generator.bounds)
 
     @property
@@ -224,15 +272,27 @@ class TrackingParallelEnv(ParallelEnv):
         self.generator.reset()
         self.agents = list(self.env.agents)
         obs, _, _ = self._augment(obs, infos)
+        if self.weights.terminate_distance is not None:
+            for a in infos:
+                infos[a]["tracking_terminated"] = False
         return obs, infos
 
     def step(self, actions):
+        if not self.agents and self.env.agents:
+            raise RuntimeError("step() called after the episode ended (a robot lost its reference): call reset()")
         obs, rewards, terminations, truncations, infos = self.env.step(actions)
         self.agents = list(self.env.agents)
         obs, position, heading = self._augment(obs, infos)
         for i, a in enumerate(self.possible_agents):
             if a in rewards:
                 rewards[a] = float(self.weights.penalized(rewards[a], position[i], heading[i]))
+        if self.weights.terminate_distance is not None:
+            lost = self.weights.lost(position) and bool(self.agents)  # an episode still running
+            for a in infos:
+                infos[a]["tracking_terminated"] = lost
+            if lost:
+                terminations = {a: True for a in terminations}
+                self.agents = []
         return obs, rewards, terminations, truncations, infos
 
     def state(self) -> np.ndarray:

@@ -36,6 +36,13 @@ the checkpoint's (``VecNormalize.load``), so the running statistics carry on.
 ``baselines.policies.LearnedPolicy`` applies the observation normalization at evaluation.
 Not for bc and bc_ppo (the clone is fitted on raw observations).
 
+``tracking`` (track only; default: none, ``TrackingWeights()``): a mapping of
+``baselines.tracking.TrackingWeights`` fields, the task's reward (``position``, ``heading``,
+``bonus``, ``scale``) and training options (``terminate_distance``: end an episode when a robot
+strays that far from its reference; ``reference_hold``: a reference that waits for a lagging
+robot). The training envs get all of it; the evaluation env the reward only, so training-time
+evaluations, like ``experiments.evaluate``, run the task as it is defined.
+
 ``critic_warmup`` (bc_ppo only; default 0): the first that many of the ``--timesteps`` PPO
 steps update the value network alone, the actor frozen as cloned (``frozen_actor``), so that
 the fine-tuning starts from a critic fitted to the clone's own returns instead of moving the
@@ -110,7 +117,7 @@ HYPERPARAMS_DIR = pathlib.Path(__file__).resolve().parent / "hyperparams"
 TRAIN_SEED, EVAL_SEED, DEMO_SEED = 1_000_000, 2_000_000, 3_000_000
 SEED_STRIDE = 1000
 ENTRY_KEYS = {"n_envs", "eval_freq", "eval_episodes", "checkpoint_freq", "model", "bc", "demo_steps", "demo_noise",
-              "action_noise_std", "normalize", "critic_warmup", "shared"}
+              "action_noise_std", "normalize", "critic_warmup", "tracking", "shared"}
 EVAL_EPISODES = 10
 """The default ``eval_episodes``: episodes per training-time evaluation (games, for the shared wrapper)."""
 NORMALIZE_KEYS = ("norm_obs", "norm_reward", "clip_obs", "clip_reward", "gamma")
@@ -161,6 +168,13 @@ def load_hyperparams(algo: str, task: str, wrapper: str, path: os.PathLike | Non
         value = entry.get(key)
         if key in entry and not (isinstance(value, int) and not isinstance(value, bool) and value >= 1):
             raise ConfigError(f"{path}: {task}.{key} must be an integer >= 1, got {value!r}")
+    if "tracking" in entry:
+        if task != "track":
+            raise ConfigError(f"{path}: {task}.tracking is for the track task only")
+        try:
+            tracking_weights(entry)
+        except (TypeError, ValueError) as exc:
+            raise ConfigError(f"{path}: {task}.tracking: {exc}") from None
     if "critic_warmup" in entry:
         value = entry["critic_warmup"]
         if algo != "bc_ppo":
@@ -297,7 +311,20 @@ class TrainConfig:
 
 
 # ---------------------------------------------------------------------- envs
-def make_vec_env(cfg: TrainConfig, n: int, seed: int, monitor: pathlib.Path | None, batched: bool | None = None):
+def tracking_weights(hp: dict):
+    """The ``TrackingWeights`` of the hyperparameters' ``tracking`` entry (a mapping of its
+    fields: the ``track`` task's reward and training options), or None without one."""
+    if hp.get("tracking") is None:
+        return None
+    from .tracking import TrackingWeights
+
+    if not isinstance(hp["tracking"], dict):
+        raise TypeError(f"must be a mapping of TrackingWeights fields, got {hp['tracking']!r}")
+    return TrackingWeights(**hp["tracking"])
+
+
+def make_vec_env(cfg: TrainConfig, n: int, seed: int, monitor: pathlib.Path | None, batched: bool | None = None,
+                 evaluation: bool = False):
     """The training or evaluation VecEnv of ``cfg``'s wrapper, seeded with ``seed`` (game g
     with ``seed + g``). Batched (``batched``, default ``n > 1``): the adapters of
     ``baselines.vector`` (the n games stepped together in one ``transport_v1.vector_env``) under
@@ -306,26 +333,32 @@ def make_vec_env(cfg: TrainConfig, n: int, seed: int, monitor: pathlib.Path | No
     Else: a Monitor-wrapped ``CentralTransportEnv`` in a DummyVecEnv, or a VecMonitor over
     ``SharedVecEnv(n)``. Both forms give the same episodes
     bit for bit (``tests/test_baselines_vector.py``); only the Monitor files differ (one per
-    game for a DummyVecEnv, one per VecMonitor)."""
+    game for a DummyVecEnv, one per VecMonitor). For ``track`` with a ``tracking`` entry in the
+    hyperparameters, the envs get those ``TrackingWeights``, without the training options for
+    the ``evaluation`` env."""
     from stable_baselines3.common.monitor import Monitor
     from stable_baselines3.common.vec_env import DummyVecEnv, VecMonitor
 
     filename = None if monitor is None else str(monitor)
+    kwargs = cfg.env_kwargs()
+    weights = tracking_weights(cfg.hyperparams)
+    if weights is not None:
+        kwargs["tracking"] = weights.for_evaluation() if evaluation else weights
     if n > 1 if batched is None else batched:
         from .vector import CentralSB3VecEnv, SharedSB3VecEnv
 
         adapter = CentralSB3VecEnv if cfg.wrapper == "central" else SharedSB3VecEnv
-        venv = VecMonitor(adapter(n, task=cfg.task, **cfg.env_kwargs()), filename=filename, info_keywords=("is_success",))
+        venv = VecMonitor(adapter(n, task=cfg.task, **kwargs), filename=filename, info_keywords=("is_success",))
     elif cfg.wrapper == "central":
         from .centralized import CentralTransportEnv
 
-        venv = DummyVecEnv([lambda: Monitor(CentralTransportEnv(task=cfg.task, **cfg.env_kwargs()),
+        venv = DummyVecEnv([lambda: Monitor(CentralTransportEnv(task=cfg.task, **kwargs),
                                             filename=None if monitor is None else f"{filename}_0",
                                             info_keywords=("is_success",))])
     else:
         from .shared import SharedVecEnv
 
-        venv = VecMonitor(SharedVecEnv(n, task=cfg.task, **cfg.env_kwargs()), filename=filename,
+        venv = VecMonitor(SharedVecEnv(n, task=cfg.task, **kwargs), filename=filename,
                           info_keywords=("is_success",))
     venv.seed(seed)
     return venv
@@ -582,7 +615,7 @@ def train(cfg: TrainConfig, out: os.PathLike, progress_bar: bool = True, resume:
     learn_s = 0.0
     if rl_steps > model.num_timesteps:
         eval_env = _normalized(make_vec_env(cfg, 1, EVAL_SEED + SEED_STRIDE * cfg.seed, out / "monitor" / f"eval_s{k}",
-                                            batched=hp["n_envs"] > 1), normalize, training=False)
+                                            batched=hp["n_envs"] > 1, evaluation=True), normalize, training=False)
         callbacks = _callbacks(cfg, hp, out, eval_env, session)
         tic = time.perf_counter()
         before = model.num_timesteps

@@ -74,7 +74,7 @@ class TrackingVectorEnv:
         self.possible_agents = list(venv.possible_agents)
         self.render_mode = venv.render_mode
         self.max_cycles = venv.max_cycles
-        self.generators = [ReferenceGenerator(venv.world_env(k), expert) for k in range(self.num_envs)]
+        self.generators = [ReferenceGenerator(venv.world_env(k), weights.expert(expert)) for k in range(self.num_envs)]
         self._space = tracking_space(venv.observation_layout, self.generators[0].bounds)
 
     # ------------------------------------------------------------------ spaces
@@ -120,6 +120,9 @@ class TrackingVectorEnv:
             generator.reset()
             self._track(k, self.venv.world_env(k).snapshot(), base[k], out, errors, phase)
         self._add_infos(infos, errors, phase)
+        if self.weights.terminate_distance is not None:
+            for a in self.possible_agents:
+                infos[a]["tracking_terminated"] = np.zeros(self.num_envs, dtype=bool)
         return self._split(out), infos
 
     def step(self, actions):
@@ -141,8 +144,41 @@ class TrackingVectorEnv:
                    for i, a in enumerate(agents)}
         self._add_infos(infos, errors, phase)
         self._add_infos(infos["final_info"], final_errors, final_phase)
+        if self.weights.terminate_distance is not None:
+            self._end_lost(~ended & self.weights.lost(errors[0]), infos, terminations, out, errors, phase, final_out)
         infos["final_obs"] = self._split(final_out)
         return self._split(out), rewards, terminations, truncations, infos
+
+    def _end_lost(self, lost: np.ndarray, infos: dict, terminations: dict, out: np.ndarray, errors: np.ndarray,
+                  phase: np.ndarray, final_out: np.ndarray) -> None:
+        """End the worlds ``lost`` (N,) bool (a robot off its reference by more than
+        ``terminate_distance``) as their base env ends an episode: terminated, this step as the
+        final one (``final_obs``, ``final_info``, ``final_snapshot``), then reset at once
+        (``TransportVectorEnv``'s autoreset: each world's own next scenario) with a fresh planner."""
+        for a in self.possible_agents:
+            infos[a]["tracking_terminated"] = lost.copy()
+            infos["final_info"][a]["tracking_terminated"] = lost.copy()
+        worlds = np.flatnonzero(lost).tolist()
+        if not worlds:
+            return
+        for k in worlds:
+            infos["final_snapshot"][k] = self.venv.world_env(k).snapshot()
+            final_out[k] = out[k]
+            for a in self.possible_agents:
+                terminations[a][k] = True
+                for key, value in infos[a].items():
+                    infos["final_info"][a][key][k] = value[k]
+        infos["_final_obs"][lost] = True
+        infos["_final_info"][lost] = True
+        fresh, reset_info = self.venv._reset_worlds(worlds, [None] * len(worlds), None)
+        for k in worlds:
+            self.generators[k].reset()
+            self._track(k, self.venv.world_env(k).snapshot(), fresh[k], out, errors, phase)
+            for a in self.possible_agents:
+                for key, value in reset_info[a].items():
+                    infos[a][key][k] = value[k]
+                infos[a]["tracking_terminated"][k] = False
+        self._add_infos(infos, errors, phase)
 
     # ------------------------------------------------------------------ reading
     def state(self) -> np.ndarray:
