@@ -310,9 +310,19 @@ def test_unreadable_config_and_bad_jobs_exit_2(tmp_path, capsys):
 
 def test_shipped_configs_are_valid():
     quick = runner.load_config(REPO / "experiments" / "configs" / "quick.yaml")
-    assert [s.label for s in quick.scenarios] == ["paper_convex", "paper_concave", "random"]
-    assert quick.scenarios[2].seeds == (0, 1, 2) and quick.tasks == ("transport",)
-    assert [p.label for p in quick.policies] == ["expert", "random", "ppo"] and quick.training_seeds == (0,)
+    assert [s.label for s in quick.scenarios] == ["paper_convex", "paper_concave", "random", "push"]
+    assert quick.scenarios[2].seeds == (0, 1, 2) and quick.scenarios[3].seeds == tuple(range(10))
+    assert quick.tasks == ("transport",)
+    assert [p.label for p in quick.policies] == ["expert", "random", "forward", "ppo"] and quick.training_seeds == (0,)
+    assert quick.policies[3].budget("push") == 60000 and quick.policies[3].budget("random") == 30000
+    tiers = runner.load_config(REPO / "experiments" / "configs" / "tiers.yaml")
+    assert [s.label for s in tiers.scenarios] == ["push", "push_turn", "approach", "random"]
+    assert {p.label for p in tiers.policies} == {"expert", "forward", "zero", "random", "ppo", "ppo_shared", "bc",
+                                                "bc_ppo"}
+    trained = {(u.policy.label, u.scenario.label) for u in tiers.units() if u.kind == "train"}
+    assert ("ppo", "random") in trained and ("ppo_shared", "push") in trained and ("bc", "push_turn") not in trained
+    assert len([u for u in tiers.units() if u.kind == "train"]) == 21 and tiers.training_seeds == (0, 1, 2)
+    assert all(p.budget("push") >= 2_000_000 for p in tiers.policies if p.name in ("ppo", "bc_ppo"))
     full = runner.load_config(REPO / "experiments" / "configs" / "full.yaml")
     labels = {p.label: p for p in full.policies}
     assert set(labels) == {"expert", "random", "ppo", "ppo_shared", "sac", "td3", "bc", "bc_ppo"}

@@ -1,14 +1,16 @@
 # PPO for experiments/configs/quick.yaml: baselines/hyperparams/ppo.yml's transport entry with
-# evaluations every 5,000 steps (instead of 20,000), so a 30,000-step run draws a learning curve.
+# 8 games of 256-step rollouts (the same 2,048 steps per update, more often in wall time) and
+# evaluations every 10,000 steps on 5 episodes (instead of 20,000 on 10), so that a 30,000-step
+# run draws a learning curve.
 transport:
-  n_envs: 4
-  eval_freq: 5000
-  eval_episodes: 2
+  n_envs: 8
+  eval_freq: 10000
+  eval_episodes: 5
   checkpoint_freq: 10000
   model:
     policy: MlpPolicy
     learning_rate: 3.0e-4
-    n_steps: 512
+    n_steps: 256
     batch_size: 256
     n_epochs: 5
     gamma: 0.99
