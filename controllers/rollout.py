@@ -124,6 +124,31 @@ class RenderText(RolloutObserver):
         return actions
 
 
+class PhaseTimer(RolloutObserver):
+    """Time spent in each of the policy's phases (its ``phase`` after every ``predict``: the
+    expert's "calculate", "approach", "transport", "backoff"; nothing for a policy without
+    one): ``seconds`` maps a phase to its steps x the env's ``control_dt`` [s]."""
+
+    def __init__(self, policy):
+        self.policy = policy
+        self.steps: dict[str, int] = {}
+        self.control_dt = 0.0
+
+    def on_reset(self, env, observation):
+        self.steps = {}
+        self.control_dt = env.unwrapped.physics.control_dt
+
+    def on_action(self, env, observation, actions):
+        phase = getattr(self.policy, "phase", None)
+        if phase is not None:
+            self.steps[str(phase)] = self.steps.get(str(phase), 0) + 1
+        return actions
+
+    @property
+    def seconds(self) -> dict[str, float]:
+        return {phase: n * self.control_dt for phase, n in self.steps.items()}
+
+
 class StepLimit(RolloutObserver):
     """Ends the episode after ``max_steps`` steps (an early stop: the env's ``max_cycles``, and so
     its observations' ``time_fraction``, stay as they are)."""

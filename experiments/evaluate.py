@@ -35,7 +35,11 @@ The JSON written to ``--out`` (all times in seconds, lengths in metres):
   object centroid's distance to the goal at the reset and at the episode's end),
   ``goal_distance_covered`` = (d0 - d_end) / d0 (the fraction of the way to the goal the object
   came: at least 1 - goal_tolerance / d0 on success, 0 where it did not move, negative where
-  it ended farther away than it started), ``replans`` (expert), and ``phase`` (expert, at the end);
+  it ended farther away than it started), ``replans`` (expert), ``phase`` (expert, at the end)
+  and ``phase_time_s`` (policies with phases: the expert, a ``track`` model's planner; the time
+  spent in each phase, ``controllers.rollout.PhaseTimer``; null for the others);
+* ``mean_phase_time_s``: per phase, the mean of ``phase_time_s`` over episodes (0 for an
+  episode that never entered it; null without phases);
 * ``policy``, ``scenario``, ``action_mode``, ``seed``, ``command``, ``model`` (the ``--model``
   path or null) and ``task`` (a learned model's training task, ``transport`` or ``track``;
   null for the fixed policies);
@@ -81,7 +85,7 @@ import sys
 
 import numpy as np
 
-from controllers.rollout import FrameRecorder, PoseRecorder, RenderText, StepLimit, rollout
+from controllers.rollout import FrameRecorder, PhaseTimer, PoseRecorder, RenderText, StepLimit, rollout
 from baselines.policies import LOADABLE_ALGOS
 from baselines.tasks import TASKS
 from baselines.train import WRAPPERS
@@ -156,7 +160,8 @@ def run_episode(env, policy, seed: int, frames: list | None = None, frame_every:
     apart while the reference runs; (0, 3) for policies with none). With ``max_steps``, the
     episode ends after that many steps (``controllers.rollout.StepLimit``). With
     ``randomization``, the metrics add the episode's drawn values (``Snapshot.randomization``)."""
-    observers = [] if max_steps is None else [StepLimit(max_steps)]
+    timer = PhaseTimer(policy)
+    observers = [timer] if max_steps is None else [timer, StepLimit(max_steps)]
     if frames is not None:
         observers += [RenderText(policy), FrameRecorder(frames, frame_every)]
     if trajectory is not None:
@@ -196,6 +201,7 @@ def run_episode(env, policy, seed: int, frames: list | None = None, frame_every:
         "mean_control_ms": 1e3 * sum(run.predict_s) / max(steps, 1),
         "replans": getattr(policy, "replans", None),
         "phase": getattr(policy, "phase", None),
+        "phase_time_s": timer.seconds if timer.steps else None,
         **drawn,
     }
 
@@ -221,7 +227,18 @@ def summarise(per_episode: list[dict]) -> dict:
         "collisions": int(sum(e["collisions"] for e in per_episode)),
         "mean_control_ms": sum(e["mean_control_ms"] * e["steps"] for e in per_episode)
         / max(sum(e["steps"] for e in per_episode), 1),  # per call, pooled over all steps
+        "mean_phase_time_s": _mean_phase_times(per_episode),
     }
+
+
+def _mean_phase_times(per_episode: list[dict]) -> dict[str, float] | None:
+    """Per phase, the mean over episodes of the time spent in it [s] (0 where an episode never
+    entered it); None for policies without phases."""
+    timed = [e.get("phase_time_s") for e in per_episode if e.get("phase_time_s")]
+    if not timed:
+        return None
+    phases = sorted({p for t in timed for p in t})
+    return {p: float(np.mean([t.get(p, 0.0) for t in timed])) for p in phases}
 
 
 def evaluate(policy_name: str | None, scenario: str, episodes: int, seed: int, action_mode: str | None = "torque",

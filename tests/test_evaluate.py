@@ -279,3 +279,14 @@ def test_plain_sb3_zip_errors_name_what_was_expected(tmp_path, capsys):
         archive.writestr("readme.txt", "hello")
     code, _ = run(tmp_path, "--model", str(not_sb3))
     assert code == 2 and "is not a Stable-Baselines3 model zip" in capsys.readouterr().err
+
+
+def test_the_expert_s_time_per_phase_adds_up_to_the_episode():
+    result = evaluate.evaluate("expert", "push", 2, 0, progress=False)
+    for e in result["per_episode"]:
+        phases = e["phase_time_s"]
+        assert set(phases) <= {"calculate", "approach", "transport", "backoff"} and phases["transport"] > 0
+        assert sum(phases.values()) == pytest.approx(e["episode_time_s"])
+    mean = result["mean_phase_time_s"]
+    assert mean["transport"] == pytest.approx(np.mean([e["phase_time_s"]["transport"] for e in result["per_episode"]]))
+    assert evaluate.evaluate("zero", "push", 1, 0, progress=False, max_steps=5)["mean_phase_time_s"] is None
