@@ -18,12 +18,12 @@ from envs.transport.params import PAPER_ROBOT
 from experiments import evaluate
 
 TOP = {"episodes", "success_rate", "mean_goal_distance_covered", "mean_episode_time_s", "mean_tracking_rmse_m", "max_tracking_error_m",
-       "mean_reference_rmse_m", "collisions", "mean_control_ms", "per_episode", "policy", "scenario", "action_mode",
-       "seed", "command", "model", "task"}
+       "mean_reference_rmse_m", "collisions", "mean_control_ms", "mean_phase_time_s", "per_episode", "policy", "scenario",
+       "action_mode", "seed", "command", "model", "task"}
 EPISODE = {"seed", "scenario", "kind", "obstacles", "bends", "success", "episode_time_s", "steps", "initial_goal_distance_m",
            "final_goal_distance_m", "goal_distance_covered",
            "tracking_rmse_m", "max_tracking_error_m", "reference_rmse_m", "collisions", "mean_control_ms", "replans",
-           "phase"}
+           "phase", "phase_time_s"}
 
 
 def run(tmp_path, *args, name="out.json"):
