@@ -27,7 +27,7 @@ policies:
   - forward
   - zero
   - random
-  - {name: ppo, timesteps: {push: 2000000, push_turn: 1000000, approach: 1000000, random: 1000000},
+  - {name: ppo, timesteps: {push: 2000000, push_turn: 500000, approach: 500000, random: 1000000},
      hyperparams: tiers_ppo.yml}
   - {name: ppo, wrapper: shared, label: ppo_shared, timesteps: {push: 2000000}, hyperparams: tiers_ppo.yml}
   - {name: bc, timesteps: {push: 60000}}
