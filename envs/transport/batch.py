@@ -228,7 +228,6 @@ class StepBatch:
         counts = (h[:, 2] > 0).astype(np.int64) + (h[:, 3] > 0) + (h[:, 4] > 0) + (h[:, 5] > 0)
         return counts if k is None else int(counts[0])
 
-
     def _derive(self, rows: np.ndarray) -> None:
         """The rows' poses, speeds and boundary points from the kernel's state (``physics.out``)."""
         if self._compiled is not None:

@@ -55,8 +55,9 @@ class RewardWeights:
     effort: float = 0.001
     """Per step, times the mean over robots of |action|^2 (actions in [-1, 1]^2, so at most 2).
     Small against progress: full forward for a whole 600-step ``push`` episode costs at most
-    1.2 in torque mode, while the push's progress pays 10-20; at 0.01 (v1 before the task
-    tiers) it cost as much as the push paid, and a policy learned to stand still."""
+    1.2 in torque mode, while the push's progress pays 10-20. At 0.01 (v1 before the task
+    tiers) the same costs 12, as much as a 1.2 m push pays, and a random policy paid about 24
+    per 4000-step episode against a progress of -5 to +9."""
 
     def __post_init__(self) -> None:
         for field in dataclasses.fields(self):
@@ -162,8 +163,9 @@ class TransportEnv(ParallelEnv, EzPickle):
     ``PettingZooWrapper`` and other array-based wrappers can stack them):
     ``infos[a]`` holds ``is_success`` (bool), ``collisions`` (int: new contacts with obstacles
     or walls since reset, per shape pair), ``contacts`` (int: bodies, robots and the object,
-    touching obstacles or walls now, 0-4: what the contact penalty counts) and the reward's signed terms ``reward_progress``, ``reward_success``,
-    ``reward_contact``, ``reward_effort`` and ``reward_total`` (floats, ``REWARD_INFO_KEYS``).
+    touching obstacles or walls now, 0-4: what the contact penalty counts) and the reward's
+    signed terms ``reward_progress``, ``reward_success``, ``reward_contact``, ``reward_effort``
+    and ``reward_total`` (floats, ``REWARD_INFO_KEYS``).
     ``reset()`` gives the same keys, with the terms zero.
 
     ## Privileged access
