@@ -43,6 +43,9 @@ strays that far from its reference; ``reference_hold``: a reference that waits f
 robot). The training envs get all of it; the evaluation env the reward only, so training-time
 evaluations, like ``experiments.evaluate``, run the task as it is defined.
 
+``reward_split`` (default ``team``): the env's ``reward_split``; ``robot`` (the shared wrapper
+only) gives each robot's row its own share of the reward (``TransportEnv``'s Rewards).
+
 ``critic_warmup`` (bc_ppo only; default 0): the first that many of the ``--timesteps`` PPO
 steps update the value network alone, the actor frozen as cloned (``frozen_actor``), so that
 the fine-tuning starts from a critic fitted to the clone's own returns instead of moving the
@@ -102,7 +105,7 @@ import numpy as np
 import yaml
 
 from envs.files import atomic_save, atomic_write, read_yaml, write_json
-from envs.transport.env import ACTION_MODES
+from envs.transport.env import ACTION_MODES, REWARD_SPLITS
 from envs.transport.scenario_spec import ScenarioSpecError, resolve_scenario
 
 from .tasks import TASKS
@@ -117,7 +120,7 @@ HYPERPARAMS_DIR = pathlib.Path(__file__).resolve().parent / "hyperparams"
 TRAIN_SEED, EVAL_SEED, DEMO_SEED = 1_000_000, 2_000_000, 3_000_000
 SEED_STRIDE = 1000
 ENTRY_KEYS = {"n_envs", "eval_freq", "eval_episodes", "checkpoint_freq", "model", "bc", "demo_steps", "demo_noise",
-              "action_noise_std", "normalize", "critic_warmup", "tracking", "shared"}
+              "action_noise_std", "normalize", "critic_warmup", "tracking", "reward_split", "shared"}
 EVAL_EPISODES = 10
 """The default ``eval_episodes``: episodes per training-time evaluation (games, for the shared wrapper)."""
 NORMALIZE_KEYS = ("norm_obs", "norm_reward", "clip_obs", "clip_reward", "gamma")
@@ -175,6 +178,12 @@ def load_hyperparams(algo: str, task: str, wrapper: str, path: os.PathLike | Non
             tracking_weights(entry)
         except (TypeError, ValueError) as exc:
             raise ConfigError(f"{path}: {task}.tracking: {exc}") from None
+    if "reward_split" in entry:
+        if entry["reward_split"] not in REWARD_SPLITS:
+            raise ConfigError(f"{path}: {task}.reward_split must be one of {REWARD_SPLITS}, got {entry['reward_split']!r}")
+        if entry["reward_split"] == "robot" and wrapper != "shared":
+            raise ConfigError(f"{path}: {task}.reward_split 'robot' is for the shared wrapper (one robot per row); "
+                              "the centralized wrapper learns the team reward")
     if "critic_warmup" in entry:
         value = entry["critic_warmup"]
         if algo != "bc_ppo":
@@ -304,7 +313,10 @@ class TrainConfig:
             object.__setattr__(self, "hyperparams", {**self.hyperparams, "normalize": normalize})
 
     def env_kwargs(self) -> dict:
-        return {"scenario": self.scenario, "action_mode": self.action_mode}
+        kwargs = {"scenario": self.scenario, "action_mode": self.action_mode}
+        if self.hyperparams.get("reward_split", "team") != "team":
+            kwargs["reward_split"] = self.hyperparams["reward_split"]
+        return kwargs
 
     def to_dict(self) -> dict:
         return dataclasses.asdict(self)

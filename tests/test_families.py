@@ -233,3 +233,55 @@ def test_a_vector_env_s_worlds_equal_single_envs_on_the_families(scenario):
                 env.reset()  # the vector env's same-step autoreset continues the world's generator
             _, rewards, _, _, _ = env.step({a: actions[t, k, i] for i, a in enumerate(env.possible_agents)})
             assert rewards["robot_0"] == vec_rewards[t][k]
+
+
+def _corner_env(**kwargs):
+    spec = {"arena": [3.0, 3.0], "object": {"vertices": [[1.5, 1.5], [2.0, 1.5], [2.0, 2.0], [1.5, 2.0]]},
+            "robots": [[0.3, 0.3, -0.75 * math.pi], [2.5, 0.5, 0.0], [0.5, 2.5, 0.0]], "goal": [2.2, 2.2]}
+    return transport_v1.parallel_env(scenario=spec, action_mode="velocity", **kwargs)
+
+
+def test_the_robot_split_credits_each_robot_with_its_own_penalties():
+    team, split = _corner_env(), _corner_env(reward_split="robot")
+    team.reset(seed=0)
+    split.reset(seed=0)
+    for step in range(40):
+        actions = {"robot_0": np.array([1.0, 0.0], np.float32), "robot_1": np.array([0.5, 0.5], np.float32),
+                   "robot_2": np.zeros(2, np.float32)}
+        _, r_team, _, _, i_team = team.step(actions)
+        _, r_split, _, _, i_split = split.step(actions)
+        info = i_team["robot_0"]
+        assert i_split["robot_0"] == info  # the same episode, the same team terms in the infos
+        shared = info["reward_progress"] + info["reward_success"]
+        world = split.unwrapped.world
+        movers = {a for a, _ in world.contact_pairs}
+        obj = float(any(m not in {id(r) for r in world.robot_shapes} for m in movers))
+        own_contact = [float(id(world.robot_shapes[i]) in movers) + obj for i in range(3)]
+        w = split.unwrapped.reward_weights
+        for i, a in enumerate(split.possible_agents):
+            effort = w.effort * float(np.sum(actions[a].astype(float) ** 2))
+            assert r_split[a] == pytest.approx(shared - w.contact * own_contact[i] - effort, abs=1e-12)
+            assert r_team[a] == info["reward_total"]
+    assert own_contact[0] == 1.0 and r_split["robot_0"] < r_split["robot_2"]
+    with pytest.raises(ValueError, match="reward_split must be one of"):
+        transport_v1.parallel_env(reward_split="agent")
+
+
+def test_a_vector_env_splits_rewards_as_its_single_envs_do():
+    n, steps = 2, 40
+    vec = transport_v1.vector_env(n, scenario="push", reward_split="robot")
+    vec.reset(seed=3)
+    rng = np.random.default_rng(1)
+    actions = rng.uniform(-1, 1, (steps, n, 3, 2)).astype(np.float32)
+    got = []
+    for t in range(steps):
+        _, rewards, _, _, _ = vec.step({a: actions[t, :, i] for i, a in enumerate(vec.possible_agents)})
+        got.append({a: r.copy() for a, r in rewards.items()})
+    for k in range(n):
+        env = transport_v1.parallel_env(scenario="push", reward_split="robot")
+        env.reset(seed=3 + k)
+        for t in range(steps):
+            if not env.agents:
+                env.reset()
+            _, rewards, _, _, _ = env.step({a: actions[t, k, i] for i, a in enumerate(env.possible_agents)})
+            assert all(rewards[a] == got[t][a][k] for a in env.possible_agents)

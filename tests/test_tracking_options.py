@@ -117,3 +117,22 @@ def test_training_envs_get_the_options_and_evaluation_envs_the_reward_only(tmp_p
     path.write_text(yaml.safe_dump({"track": {"tracking": {"bonuss": 1.0}}}))
     with pytest.raises(T.ConfigError, match="track.tracking: .*bonuss"):
         T.load_hyperparams("ppo", "track", "central", path)
+
+
+def test_the_robot_reward_split_reaches_shared_training_only(tmp_path):
+    import yaml
+
+    from baselines import train as T
+
+    path = tmp_path / "ppo.yml"
+    path.write_text(yaml.safe_dump({"transport": {"reward_split": "robot"}}))
+    hp = T.load_hyperparams("ppo", "transport", "shared", path)
+    cfg = T.TrainConfig("ppo", "transport", "push", 64, 0, wrapper="shared", hyperparams=hp)
+    assert cfg.env_kwargs()["reward_split"] == "robot"
+    venv = T.make_vec_env(cfg, 2, 0, None)
+    assert venv.venv.parallel.batch.per_robot
+    with pytest.raises(T.ConfigError, match="reward_split 'robot' is for the shared wrapper"):
+        T.load_hyperparams("ppo", "transport", "central", path)
+    path.write_text(yaml.safe_dump({"transport": {"reward_split": "each"}}))
+    with pytest.raises(T.ConfigError, match="reward_split must be one of"):
+        T.load_hyperparams("ppo", "transport", "shared", path)

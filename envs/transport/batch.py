@@ -46,19 +46,23 @@ class StepBatch:
     def attach(self, k: int, env) -> None:
         """Take ``env``'s (a ``TransportEnv``'s) step settings for row k; every row's env must
         share them (observation, reward, action mode, max_cycles, robot, physics)."""
-        config = (env.obs_params, env.reward_weights, env.action_mode, env.max_cycles, env.robot, env.physics)
+        config = (env.obs_params, env.reward_weights, env.action_mode, env.max_cycles, env.robot, env.physics,
+                  env.reward_split)
         if self._config is None:
             self._configure(env)
             self._config = config
         elif config != self._config:
             raise ValueError("every world of a batch needs the same observation, reward, action mode, "
-                             "max_cycles, robot and physics settings")
+                             "max_cycles, robot, physics and reward_split settings")
 
     def _configure(self, env) -> None:
         n, p = self.n, env.obs_params
         K, D = p.n_shape_points, env.observation_layout.size
         self.obs_params, self.reward = p, env.reward_weights
         self.max_cycles = env.max_cycles
+        self.per_robot = env.reward_split == "robot"
+        self.robot_rewards = np.zeros((n, 3))
+        """Each agent's own reward of the last step (``reward_split="robot"`` only)."""
         self.velocity_mode = env.action_mode == "velocity"
         self.action_scale = env._action_scale
         self.layout = env.observation_layout
@@ -213,6 +217,10 @@ class StepBatch:
         contact = -w.contact * contacts
         effort = -w.effort * effort_sum / 3.0
         total = 0.0 + progress + bonus + contact + effort  # left to right, as the terms are listed
+        if self.per_robot:  # each robot: the team's progress and bonus, its own body's and the object's contact, its effort
+            h = self.physics.hazards
+            own = (h[:, 2:5] > 0).astype(float) + (h[:, 5:6] > 0)
+            self.robot_rewards = (0.0 + progress + bonus)[:, None] - w.contact * own - w.effort * (q[:, :, 0] + q[:, :, 1])
         self.distance = distance
         truncated = (self.steps >= self.max_cycles) & ~success
         infos = {"is_success": success, "reward_progress": progress, "reward_success": bonus,

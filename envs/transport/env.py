@@ -70,6 +70,10 @@ REWARD_TERMS = tuple(field.name for field in dataclasses.fields(RewardWeights))
 """The team reward's terms (``RewardWeights``'s fields: progress, success, contact, effort); the
 reward is the sum of their signed values."""
 
+REWARD_SPLITS = ("team", "robot")
+"""``reward_split`` values: every agent gets the team reward, or its own share (see
+``TransportEnv``'s Rewards)."""
+
 REWARD_INFO_KEYS = tuple(f"reward_{term}" for term in (*REWARD_TERMS, "total"))
 """The info keys of the signed reward terms and their sum (``reward_total``, the step's reward):
 ``reward_progress``, ``reward_success``, ``reward_contact``, ``reward_effort``, ``reward_total``."""
@@ -138,7 +142,11 @@ class TransportEnv(ParallelEnv, EzPickle):
     progress (potential-based: weight x decrease of the centroid's distance to the goal; in an
     ``approach`` episode, of the mean gap between the robots' discs and the object), success
     bonus, minus contact (per body, robot or object, touching an obstacle or wall) and minus
-    control effort. ``infos[a]`` holds each signed term as ``reward_progress``,
+    control effort. With ``reward_split="robot"`` each agent gets its own share instead: the
+    team's progress and success bonus, minus the contact weight for its own body and for the
+    object touching an obstacle or wall, minus the effort weight x its own |action|^2 (for a
+    parameter-shared learner that credits each robot with its own penalties; the infos keep
+    the team terms). ``infos[a]`` holds each signed term as ``reward_progress``,
     ``reward_success``, ``reward_contact``, ``reward_effort`` and their sum ``reward_total``
     (``REWARD_INFO_KEYS``).
 
@@ -204,6 +212,8 @@ class TransportEnv(ParallelEnv, EzPickle):
       the time, the ``render_text`` lines and a legend overlaid).
     * ``max_cycles``: truncation step count; ``None`` (default): the family's (see Episode End).
     * ``robot``, ``physics``, ``observation``, ``reward``: parameter dataclasses.
+    * ``reward_split``: ``"team"`` (default: every agent gets the team reward) or ``"robot"``
+      (each agent its own share, see Rewards).
     * ``randomization``: domain randomization (``envs.transport.randomization``,
       docs/method.md#domain-randomization). ``None`` (default): off, the nominal physics, bit
       for bit as without the argument. ``"default"`` (``DEFAULT_RANDOMIZATION``) or a
@@ -284,11 +294,15 @@ class TransportEnv(ParallelEnv, EzPickle):
         reward: RewardWeights = RewardWeights(),
         generator: RandomScenarioParams | families.PushScenarioParams | None = None,
         randomization: str | Randomization | None = None,
+        reward_split: str = "team",
         _batch: tuple | None = None,
     ):
         EzPickle.__init__(self, scenario=scenario, action_mode=action_mode, render_mode=render_mode,
                           max_cycles=max_cycles, robot=robot, physics=physics, observation=observation,
-                          reward=reward, generator=generator, randomization=randomization)
+                          reward=reward, generator=generator, randomization=randomization, reward_split=reward_split)
+        if reward_split not in REWARD_SPLITS:
+            raise ValueError(f"reward_split must be one of {REWARD_SPLITS}, got {reward_split!r}")
+        self.reward_split = reward_split
         if action_mode not in ACTION_MODES:
             raise ValueError(f"action_mode must be one of {ACTION_MODES}, got {action_mode!r}")
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -473,7 +487,10 @@ class TransportEnv(ParallelEnv, EzPickle):
         contacts, collisions = int(info["contacts"][0]), int(info["collisions"][0])
         observations = self._split(obs[0])
         agents = self.agents
-        rewards = {a: terms["reward_total"] for a in agents}
+        if self.reward_split == "robot":
+            rewards = {a: float(self._batch.robot_rewards[0, i]) for i, a in enumerate(self.possible_agents)}
+        else:
+            rewards = {a: terms["reward_total"] for a in agents}
         terminations = {a: success for a in agents}
         truncations = {a: truncated for a in agents}
         infos = {a: {"is_success": success, **terms, "contacts": contacts, "collisions": collisions} for a in agents}

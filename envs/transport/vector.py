@@ -191,7 +191,11 @@ class TransportVectorEnv:
         infos["_final_info"] = infos["_final_obs"].copy()
         split = self._split(obs)
         per_agent = lambda x: {a: x.copy() if i else x for i, a in enumerate(self.possible_agents)}
-        return split, per_agent(rewards), per_agent(terminated), per_agent(truncated), infos
+        if self.batch.per_robot:
+            agent_rewards = {a: self.batch.robot_rewards[:, i].copy() for i, a in enumerate(self.possible_agents)}
+        else:
+            agent_rewards = per_agent(rewards)
+        return split, agent_rewards, per_agent(terminated), per_agent(truncated), infos
 
     def _reset_worlds(self, worlds, seeds, options) -> tuple[np.ndarray, dict]:
         """Reset the given worlds (each through its single env's ``reset``, which draws its
