@@ -17,7 +17,6 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
-import shapely
 
 from envs.transport.formation import (  # noqa: F401  (re-exported: the planner's formation API)
     KINDS,
@@ -26,6 +25,7 @@ from envs.transport.formation import (  # noqa: F401  (re-exported: the planner'
     FormationParams,
     NoFormationError,
     ccw_vertices,
+    disc_clearances,
     formation_candidates,
     unit,
 )
@@ -41,13 +41,11 @@ def formation_clearances(f: Formation, vertices: np.ndarray, obstacles: Sequence
     (disc edge to obstacle / wall; ``inf`` without obstacles)."""
     pts = f.points
     R = robot_radius
-    poly = shapely.Polygon(vertices)
-    obj = shapely.distance(poly, shapely.points(pts)) - R
-    pair = min(float(np.hypot(*(pts[a] - pts[b]))) for a, b in itertools.combinations(range(3), 2)) - 2 * R
+    obj, pair = disc_clearances(f, vertices, R)
     obs = min((float(np.min(obstacle_distance(obstacle_shape(o), pts))) for o in obstacles), default=math.inf) - R
     width, height = arena
     walls = float(np.min(np.concatenate([pts[:, 0], pts[:, 1], width - pts[:, 0], height - pts[:, 1]]))) - R
-    return {"object": float(np.min(obj)), "robots": pair, "obstacles": obs, "walls": walls}
+    return {"object": obj, "robots": pair, "obstacles": obs, "walls": walls}
 
 
 def proper_points(vertices: Sequence[Sequence[float]], robot_radius: float,

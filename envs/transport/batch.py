@@ -135,9 +135,7 @@ class StepBatch:
             self._set_ring(k, np.asarray(env.world.object_local_vertices, dtype=float))
         rows = np.array([k], dtype=np.int64)
         self._derive(rows)
-        self.distance[k] = self._distances(rows)[0]
-        if self.gather[k]:
-            self.distance[k] = self._gaps(rows)[0].mean()
+        self.distance[k] = self._potential(rows)[0][0]
 
     def _set_ring(self, k: int, corners: np.ndarray) -> None:
         ring = np.vstack([corners, corners[:1]])
@@ -201,13 +199,7 @@ class StepBatch:
         self.steps += 1
         rows = self._all
         self._derive(rows)
-        distance = self._distances(rows)
-        success = distance <= self.tolerance
-        if self.gather.any():
-            gathering = np.flatnonzero(self.gather)
-            gaps = self._gaps(gathering)
-            distance[gathering] = gaps.mean(axis=1)
-            success[gathering] = np.all(gaps <= APPROACH_TOLERANCE, axis=1)
+        distance, success = self._potential(rows)
         w = self.reward
         q = command * command
         effort_sum = q[:, 0, 0] + q[:, 0, 1] + q[:, 1, 0] + q[:, 1, 1] + q[:, 2, 0] + q[:, 2, 1]
@@ -233,7 +225,7 @@ class StepBatch:
         """Bodies (robots and object, 0-4) touching an obstacle or wall now: an (n,) int64
         array, or row ``k``'s count as an int."""
         h = self.physics.hazards if k is None else self.physics.hazards[k:k + 1]
-        counts = (h[:, 2] > 0).astype(np.int64) + (h[:, 3] > 0) + (h[:, 4] > 0) + (h[:, 5] > 0)
+        counts = np.count_nonzero(h[:, 2:] > 0, axis=1)
         return counts if k is None else int(counts[0])
 
     def _derive(self, rows: np.ndarray) -> None:
@@ -259,6 +251,19 @@ class StepBatch:
         lx, ly = self.shape_local[rows, :, 0], self.shape_local[rows, :, 1]
         self.shape_world[rows, :, 0] = (lx * cp - ly * sp) + obj[:, 0:1]
         self.shape_world[rows, :, 1] = (lx * sp + ly * cp) + obj[:, 1:2]
+
+    def _potential(self, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The rows' progress potential ``distance`` [m] and whether they succeed: the
+        centroid's distance to the goal, within ``tolerance``; for gathering rows the mean gap
+        of the robots' discs to the object, every gap within ``APPROACH_TOLERANCE``."""
+        distance = self._distances(rows)
+        success = distance <= self.tolerance[rows]
+        gathering = np.flatnonzero(self.gather[rows])
+        if gathering.size:
+            gaps = self._gaps(rows[gathering])
+            distance[gathering] = gaps.mean(axis=1)
+            success[gathering] = np.all(gaps <= APPROACH_TOLERANCE, axis=1)
+        return distance, success
 
     def _distances(self, rows: np.ndarray) -> np.ndarray:
         return np.hypot(self.goal[rows, 0] - self.obj_pose[rows, 0], self.goal[rows, 1] - self.obj_pose[rows, 1])

@@ -402,22 +402,23 @@ class TransportEnv(ParallelEnv, EzPickle):
                 self._randomization_rng = randomization_generator(seed)
         if self.randomization is not None and self._randomization_rng is None:  # never seeded
             self._randomization_rng = derived_generator(self.np_random)
-        override = request if isinstance(request, Scenario) or request is None else \
-            families.draw_scenario(request, self.np_random, robot_radius=self.robot.radius)
-        if override is not None:
-            scenario = override
+        R = self.robot.radius
+        if isinstance(request, Scenario):  # options={"scenario": a fixed spec}
+            scenario, family = request, None
+        elif isinstance(request, str):  # options={"scenario": a family}: its default params
+            scenario, family = families.draw_scenario(request, self.np_random, robot_radius=R), request
         elif self.random_scenarios:
-            scenario = families.draw_scenario(self.family, self.np_random, robot_radius=self.robot.radius,
-                                              params=self.generator_params)
+            scenario, family = families.draw_scenario(self.family, self.np_random, robot_radius=R,
+                                                      params=self.generator_params), self.family
         else:
-            scenario = self._fixed_scenario
+            scenario, family = self._fixed_scenario, None
         self.scenario = scenario
-        self.episode_family = request if isinstance(request, str) else None if override is not None else self.family
+        self.episode_family = family
         """The family this episode was drawn from (``envs.transport.families``), None for a fixed scenario."""
         truth = nominal_physics(scenario, self.robot)
         # A fixed scenario's object is the same on every reset (randomization scales its mass
         # and friction, not its shape): its support radius is computed once.
-        cached = not self.random_scenarios and override is None
+        cached = request is None and not self.random_scenarios
         known = {"object_support_radius": self._fixed_support} if cached else {}
         slot = (self._batch.physics, self._row)
         if self.randomization is None:

@@ -28,10 +28,9 @@ import dataclasses
 import math
 
 import numpy as np
-import shapely
 
 from . import geometry
-from .formation import PAPER_FORMATION, FormationParams, formation_candidates
+from .formation import PAPER_FORMATION, FormationParams, disc_clearances, formation_candidates
 from .generator import DEFAULT_RANDOM_PARAMS, RandomScenarioParams, draw_object, random_scenario
 from .scenario import FAMILY_NAMES, Scenario, load_scenario, require_robot_radius
 
@@ -116,18 +115,12 @@ def feasible_formations(local: np.ndarray, robot_radius: float, params: Formatio
     """The object's formations (``formation_candidates``) whose robot discs clear the object
     and keep ``params.k_min`` from each other: those a push can start from, before any walls
     or obstacles (``local``: the object's corners (n, 2) [m])."""
-    R = robot_radius
-    polygon = shapely.Polygon(local)
     found = []
-    for f in formation_candidates(local, R, k=params.k, delta=params.delta, min_push=params.min_push,
+    for f in formation_candidates(local, robot_radius, k=params.k, delta=params.delta, min_push=params.min_push,
                                   k_min=params.k_min):
-        points = f.points
-        if np.min(shapely.distance(polygon, shapely.points(points))) < R - 1e-9:
-            continue
-        gaps = [math.dist(points[a], points[b]) for a, b in ((0, 1), (0, 2), (1, 2))]
-        if min(gaps) < 2 * R + params.k_min - 1e-9:
-            continue
-        found.append(f)
+        obj, pair = disc_clearances(f, local, robot_radius)  # the planner's test (ranked_formations), 1e-9 m slack
+        if obj >= -1e-9 and pair >= params.k_min - 1e-9:
+            found.append(f)
     return found
 
 

@@ -158,6 +158,16 @@ def _notch_leader(V: np.ndarray, poly: shapely.Polygon, apex: np.ndarray, u: np.
     return None if best is None else (best[1], best[2])
 
 
+def disc_clearances(f: Formation, vertices, robot_radius: float) -> tuple[float, float]:
+    """The least clearances [m] of a formation's robot discs (radius ``robot_radius``) from the
+    object with corners ``vertices`` (centre distance minus R, the worst robot) and from each
+    other (centre distance minus 2 R, the closest pair)."""
+    pts, R = f.points, robot_radius
+    obj = float(np.min(shapely.distance(shapely.Polygon(vertices), shapely.points(pts)) - R))
+    pair = min(float(np.hypot(*(pts[a] - pts[b]))) for a, b in ((0, 1), (0, 2), (1, 2))) - 2 * R
+    return obj, pair
+
+
 def formation_candidates(vertices: Sequence[Sequence[float]], robot_radius: float, k: float = PAPER_FORMATION.k,
                          delta: float = PAPER_FORMATION.delta, min_push: float = PAPER_FORMATION.min_push,
                          k_min: float = PAPER_FORMATION.k_min) -> list[Formation]:

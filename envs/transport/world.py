@@ -302,8 +302,6 @@ class World:
         self.contact_pairs: set = set()
         """(robot or object) x (obstacle or wall) shape pairs in contact now, as (id, id)."""
 
-        body_column = {shape: 2 + i for i, shape in enumerate(self.robot_shapes)}  # robots 2-4, object 5
-
         def hazard_begin(arbiter, space, data):
             a, b = arbiter.shapes  # (mover, hazard), the handler's order
             key = (id(a), id(b))
@@ -311,7 +309,7 @@ class World:
             if key not in self.contact_pairs:
                 self.contact_pairs.add(key)
                 self._hazards[0] = len(self.contact_pairs)
-                self._hazards[body_column.get(a, 5)] += 1
+                self._hazards[2 + self._robot_index.get(a, 3)] += 1  # columns: robots 2-4, the object 5
 
         def hazard_separate(arbiter, space, data):
             a, b = arbiter.shapes
@@ -319,7 +317,7 @@ class World:
             if key in self.contact_pairs:
                 self.contact_pairs.discard(key)
                 self._hazards[0] = len(self.contact_pairs)
-                self._hazards[body_column.get(a, 5)] -= 1
+                self._hazards[2 + self._robot_index.get(a, 3)] -= 1
 
         def object_begin(arbiter, space, data):
             for shape in arbiter.shapes:
