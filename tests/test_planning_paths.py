@@ -179,3 +179,46 @@ def test_random_maps_are_seeded_and_respect_the_gap_filter():
         for j in range(i + 1, len(polys)):
             d = polys[i].distance(polys[j])
             assert d == 0.0 or d >= params.min_gap
+
+
+def test_a_gap_narrower_than_a_grid_cell_is_taken_at_the_optimum():
+    """A wall whose gap leaves 0.02-0.1 m of free width once both sides are inflated by the
+    clearance: the conservative 0.05 m grid sees it closed and goes round the wall's end (1.26x
+    the optimum or more); search falls back on the exact visibility graph and takes the gap."""
+    for gap in (0.42, 0.45, 0.5):
+        wall = [shapely.box(2.8, 0.0, 3.2, 2.9), shapely.box(2.8, 2.9 + gap, 3.2, 5.0)]
+        space = lambda: FreeSpace([(ob, CLEARANCE) for ob in wall], ARENA, CLEARANCE, 0.05)
+        start, goal = (1.0, 2.0), (5.0, 4.5)
+        _, best = visibility_shortest_path(space(), start, goal)
+        bare = search(space(), start, goal, refine=False)
+        assert bare.length > 1.25 * best  # the grid's detour over the wall's end
+        result = search(space(), start, goal)
+        assert result.length == pytest.approx(best, rel=1e-12)
+        assert np.array_equal(result.path[0], start) and np.array_equal(result.path[-1], goal)
+        assert segment_clearance(result.path, wall) >= CLEARANCE - 1e-9
+        at_wall = (result.path[:, 0] > 2.5) & (result.path[:, 0] < 3.5)
+        assert at_wall.any() and result.path[at_wall, 1].max() < 2.9 + gap  # through the gap, not over the end
+    # Where the gap is the only way, the grid alone finds none; search still does.
+    wall = [shapely.box(2.8, 0.0, 3.2, 2.9), shapely.box(2.8, 3.32, 3.2, 6.0)]
+    path = plan_path((1.0, 2.0), (5.0, 4.5), wall, clearance=CLEARANCE, arena=ARENA)
+    assert segment_clearance(path, wall) >= CLEARANCE - 1e-9 and path[:, 0].min() == 1.0
+
+
+@pytest.mark.slow
+def test_within_one_percent_of_the_optimum_on_maps_with_slivers():
+    """Maps without the narrow-gap filter (the benchmark's worst case was 1.53x before the exact
+    fallback): every refined path within 1.01x the visibility-graph optimum."""
+    rng = np.random.default_rng(7)
+    params = RandomMapParams(min_gap=0.0)
+    worst = 0.0
+    for _ in range(40):
+        obstacles, start, goal = random_map(rng, params)
+        space = FreeSpace([(ob, CLEARANCE) for ob in obstacles], ARENA, CLEARANCE, 0.05)
+        try:
+            _, best = visibility_shortest_path(space, start, goal)
+        except NoPathError:
+            continue
+        result = search(FreeSpace([(ob, CLEARANCE) for ob in obstacles], ARENA, CLEARANCE, 0.05), start, goal)
+        assert segment_clearance(result.path, obstacles) >= CLEARANCE - 1e-9
+        worst = max(worst, result.length / best)
+    assert 1.0 - 1e-9 <= worst <= 1.01

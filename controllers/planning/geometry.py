@@ -146,6 +146,10 @@ def _validate_arena(arena: Sequence[float]) -> tuple[float, float]:
     return width, height
 
 
+class NoPathError(ValueError):
+    """No collision-free path exists between the given start and goal."""
+
+
 class FreeSpace:
     """The arena shrunk by a wall clearance, minus conservatively inflated obstacles.
 

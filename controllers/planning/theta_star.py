@@ -21,7 +21,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from .geometry import FreeSpace
+from .geometry import FreeSpace, NoPathError
+from .visibility import visibility_shortest_path
 
 ALGORITHMS = ("theta", "lazy")
 """Names accepted by :func:`search`: ``"theta"`` = Theta*, ``"lazy"`` = Lazy Theta*."""
@@ -30,12 +31,14 @@ TIE_BREAK = 1e-7
 """Relative weight added to the heuristic (f = g + (1 + TIE_BREAK) h): among equal f it
 prefers nodes nearer the goal, which cuts expansions on open maps at no measurable cost."""
 
+EXACT_FALLBACK_SLACK = 0.01
+"""A refined path longer than (1 + this) x the straight start-goal distance, a lower bound of
+the optimum, is compared with the exact visibility-graph path, which replaces it where the grid
+path is more than (1 + this) x longer; so ``search(refine=True)`` is never more than 1 % longer
+than the exact optimum on its geometry, and the grid's path is kept wherever it is that good."""
+
 MAX_LINK_RING = 4
 """Largest Chebyshev ring [cells] searched for free cell centres to link the start/goal to."""
-
-
-class NoPathError(ValueError):
-    """No collision-free path exists between the given start and goal."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -84,11 +87,34 @@ def search(space: FreeSpace, start: Sequence[float], goal: Sequence[float], algo
     """Any-angle shortest path from ``start`` to ``goal`` [m] on ``space``.
 
     ``refine`` post-processes the grid path with :func:`shortcut` and :func:`tighten` on the
-    exact geometry; ``refine=False`` returns the bare Theta* / Lazy Theta* path.
+    exact geometry, and guarantees 1 % of the optimum: where the path is longer than
+    (1 + ``EXACT_FALLBACK_SLACK``) x the straight-line distance (a lower bound), or where the
+    grid finds no path (a gap narrower than a cell may still be passable), the exact
+    visibility-graph path (:func:`~.visibility.visibility_shortest_path`) is computed, and it
+    replaces the grid path where that is more than 1 % longer. ``refine=False`` returns the
+    bare Theta* / Lazy Theta* path (few corners, each half a cell or more off the inflated
+    obstacles).
 
     Raises :class:`NoPathError` when the start or goal is not in free space or the goal cannot be
     reached, ``ValueError`` on an unknown ``algorithm``.
     """
+    if not refine:
+        return _grid_search(space, start, goal, algorithm, refine=False)
+    try:
+        result = _grid_search(space, start, goal, algorithm, refine=True)
+    except NoPathError as error:
+        if not all(space.point_clear(p) for p in (start, goal)):
+            raise  # no geometry can help a start or goal inside an obstacle's clearance
+        try:
+            return _exact_fallback(space, (float(start[0]), float(start[1])), (float(goal[0]), float(goal[1])), None)
+        except NoPathError:
+            raise error from None
+    return _exact_fallback(space, (float(start[0]), float(start[1])), (float(goal[0]), float(goal[1])), result)
+
+
+def _grid_search(space: FreeSpace, start: Sequence[float], goal: Sequence[float], algorithm: str,
+                 refine: bool) -> SearchResult:
+    """The grid search of :func:`search`, without the exact fallback."""
     if algorithm not in ALGORITHMS:
         raise ValueError(f"algorithm must be one of {ALGORITHMS}, got {algorithm!r}")
     lazy = algorithm == "lazy"
@@ -203,6 +229,23 @@ def search(space: FreeSpace, start: Sequence[float], goal: Sequence[float], algo
     if refine:
         path = tighten(space, shortcut(space, path))
     return SearchResult(path, polyline_length(path), expansions, los_count)
+
+
+def _exact_fallback(space: FreeSpace, start, goal, result: SearchResult | None) -> SearchResult:
+    """``result`` (a refined grid path, or None where the grid found none), or the exact
+    visibility-graph path where that is shorter (see :func:`search`)."""
+    if result is not None and result.length <= (1.0 + EXACT_FALLBACK_SLACK) * math.dist(start, goal):
+        return result
+    try:
+        path, length = visibility_shortest_path(space, start, goal)
+    except NoPathError:
+        if result is None:
+            raise
+        return result
+    if result is not None and result.length <= (1.0 + EXACT_FALLBACK_SLACK) * length:
+        return result  # within the slack of the optimum: keep the grid's path
+    expansions, los = (result.expansions, result.los_checks) if result is not None else (0, 0)
+    return SearchResult(path, length, expansions, los)
 
 
 def shortcut(space: FreeSpace, path: np.ndarray) -> np.ndarray:
