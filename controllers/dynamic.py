@@ -5,12 +5,16 @@ and the measured V = (v, omega):
 
     e_V = V_d - V                                                   (Eq. 37)
     s   = e_V + eta * integral_0^t e_V                              (Eq. 38)
-    tau = A^-1 [dV_d/dt + eta e_V + c_hat sw(s)]                    (Eq. 41)
+    tau = A^-1 [dV_d/dt + eta e_V + c_hat sw(s)] + B^-1 tau_d_hat  (Eq. 41, + a known load)
     dc_hat/dt = gamma ||s||_1 - sigma c_hat,  c_hat in [0, c_hat_max]  (Eq. 43, restored)
 
 with A^-1 = r [[m/2, I/(2b)], [m/2, -I/(2b)]] (Eq. 39 inverted), so tau column 0 is tau_1
 (RIGHT wheel) and column 1 is tau_2 (LEFT wheel). ``sw`` is sgn or the boundary-layer
 saturation sat(s / Phi). dV_d/dt is a first-order low-pass of the finite difference of V_d.
+tau_d_hat is the optional known part of Eq. 3's disturbance tau_d (``step(..., load=)``: a
+force along the heading [N] and a yaw moment [N m], e.g. the Coulomb load of a pushed object),
+mapped to wheel torques by B^-1 = (r/2) [[1, 1/b], [1, -1/b]] (Eq. 3's B inverted); without
+it the integral and the adaptive gain must absorb the whole load.
 Guards the paper leaves out: projection of c_hat to [0, c_hat_max] plus optional leakage
 sigma, per-wheel torque limit tau_max, and conditional integration (the integral of e_V is
 frozen for a robot whose torque saturated this step) against wind-up.
@@ -61,6 +65,12 @@ class DynamicParams:
             )
 
 
+def inverse_torque_matrix(robot: RobotParams) -> np.ndarray:
+    """B^-1 = (r/2) [[1, 1/b], [1, -1/b]] (inverse of Eq. 3's B), (2, 2): maps a body force
+    [N] and yaw moment [N m] to (right, left) wheel torques [N m]."""
+    return 0.5 * robot.wheel_radius * np.array([[1.0, 1.0 / robot.half_axle], [1.0, -1.0 / robot.half_axle]])
+
+
 def inverse_input_matrix(robot: RobotParams) -> np.ndarray:
     """A^-1 = r [[m/2, I/(2b)], [m/2, -I/(2b)]] (inverse of Eq. 39's A = M^-1 B), (2, 2)."""
     half_mass = 0.5 * robot.mass
@@ -93,6 +103,7 @@ class AdaptiveISMC:
         self.robot = robot
         self.n_robots = n_robots
         self._a_inv_t = inverse_input_matrix(robot).T.copy()
+        self._b_inv_t = inverse_torque_matrix(robot).T.copy()
         layer = np.array([params.boundary_layer_v, params.boundary_layer_omega])
         self._use_sign = layer == 0.0
         self._inv_layer = np.where(self._use_sign, 0.0, 1.0 / np.where(self._use_sign, 1.0, layer))
@@ -111,17 +122,24 @@ class AdaptiveISMC:
         self._prev_v_d[:] = 0.0
         self._started = False
 
-    def step(self, v_desired: np.ndarray, velocity: np.ndarray, dt: float) -> np.ndarray:
+    def step(self, v_desired: np.ndarray, velocity: np.ndarray, dt: float, load: np.ndarray | None = None) -> np.ndarray:
         """Wheel torques (N, 2) [N m] for one control period of length dt [s] (Eq. 41).
 
         v_desired: V_d rows (v_d [m/s], omega_d [rad/s]); velocity: measured V rows, both
-        (N, 2). The torque is meant to be held for dt; |tau| <= robot.tau_max per wheel.
+        (N, 2). load: None, or (N, 2) rows of the known disturbance tau_d_hat (force along the
+        heading [N], yaw moment [N m]) that the wheels must supply on top of Eq. 41 (B^-1
+        tau_d_hat is added before the limit). The torque is meant to be held for dt;
+        |tau| <= robot.tau_max per wheel.
         """
         v_desired = np.asarray(v_desired, dtype=float)
         velocity = np.asarray(velocity, dtype=float)
         shape = (self.n_robots, 2)
         if v_desired.shape != shape or velocity.shape != shape:
             raise ValueError(f"V_d and V must have shape {shape}, got {v_desired.shape} and {velocity.shape}")
+        if load is not None:
+            load = np.asarray(load, dtype=float)
+            if load.shape != shape or not np.all(np.isfinite(load)):
+                raise ValueError(f"load must be None or finite with shape {shape} [N, N m], got {load.shape}")
         if not (dt > 0 and math.isfinite(dt)):
             raise ValueError(f"dt must be a finite positive time step [s], got {dt!r}")
         p = self.params
@@ -136,6 +154,8 @@ class AdaptiveISMC:
         sw = np.where(self._use_sign, np.sign(s), np.clip(s * self._inv_layer, -1.0, 1.0))
         u = self.vdot_d + p.eta * e_v + self.c_hat[:, None] * sw
         tau = u @ self._a_inv_t
+        if load is not None:
+            tau += load @ self._b_inv_t
         limit = self.robot.tau_max
         unsaturated = np.abs(tau).max(axis=1) <= limit
         np.clip(tau, -limit, limit, out=tau)

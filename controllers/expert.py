@@ -46,6 +46,7 @@ import numpy as np
 import shapely
 
 from envs.transport.angles import wrap_angle
+from envs.transport.params import GRAVITY
 
 if TYPE_CHECKING:
     from envs.transport.snapshot import Snapshot
@@ -103,6 +104,15 @@ class ExpertParams:
     can take a second when every candidate fails; a hopeless state is not re-planned every 2 s)."""
     backoff_speed: float = 0.5
     """Back-off speed as a fraction of v_max [-]."""
+    load_feedforward: float = 1.0
+    """Torque mode, transport phase: the fraction [-] of the object's nominal Coulomb load
+    (``object_friction`` x ``object_mass`` x g from the snapshot [N]) that the followers in
+    contact with the object, moving forward on their reference, feed forward to their wheels
+    (``AdaptiveISMC.step(load=)``: the known part of Eq. 3's tau_d), split equally among them
+    along their headings. Without it (0, the paper's ISMC alone) the followers stand still
+    against the object's static friction for the first 1-2 s of a push while the integral
+    builds up, fall 4 cm behind and overshoot. Velocity mode ignores it (the env's wheel servo
+    carries the load)."""
     reference_hold: float | None = None
     """None (default): the paper's time-indexed references. A distance [m]: the reference's
     clock stops on every step that ends with some robot farther than this from its reference
@@ -120,6 +130,8 @@ class ExpertParams:
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise ValueError(f"ExpertParams.{name} must be finite and > 0, got {value!r}")
+        if not (isinstance(self.load_feedforward, (int, float)) and 0 <= self.load_feedforward <= 2):
+            raise ValueError(f"ExpertParams.load_feedforward must lie in [0, 2], got {self.load_feedforward!r}")
         hold = self.reference_hold
         if hold is not None and not (isinstance(hold, (int, float)) and math.isfinite(hold) and hold > 0):
             raise ValueError(f"ExpertParams.reference_hold must be None or finite and > 0 [m], got {hold!r}")
@@ -222,6 +234,21 @@ class ExpertPolicy:
         v = np.where(near, np.where(facing >= 0, 1.0, -1.0) * self.params.backoff_speed * rp.v_max, 0.0)
         return v, np.zeros(3)
 
+    def push_load(self, snap: Snapshot, rows: np.ndarray | None) -> np.ndarray | None:
+        """(3, 2) known load rows (force along the heading [N], yaw moment [N m]) for the
+        ISMC in the transport phase: ``load_feedforward`` x object_friction x object_mass x g,
+        shared equally by the followers touching the object whose reference moves forward;
+        None in other phases, without such a follower, or with ``load_feedforward`` 0."""
+        if self.phase != "transport" or rows is None or self.params.load_feedforward == 0:
+            return None
+        pushing = [i for i in self._followers if snap.robot_object_contact[i] and rows[i, 3] > 0]
+        if not pushing:
+            return None
+        force = self.params.load_feedforward * snap.object_friction * snap.object_mass * GRAVITY
+        load = np.zeros((3, 2))
+        load[pushing, 0] = force / len(pushing)
+        return load
+
     def control(self, snap: Snapshot, rows: np.ndarray | None) -> np.ndarray:
         """(3, 2) env actions in [-1, 1] that track ``rows`` (from ``reference``): the kinematic
         SMC (Eqs. 26-36) gives (v_d, omega_d); in torque mode the adaptive ISMC (Eqs. 37-44)
@@ -240,7 +267,8 @@ class ExpertPolicy:
         if snap.action_mode == "velocity":
             action = np.column_stack([v / rp.v_max, w / rp.omega_max])
         else:
-            tau = self._ismc.step(np.column_stack([v, w]), snap.robot_velocities, snap.control_dt)
+            tau = self._ismc.step(np.column_stack([v, w]), snap.robot_velocities, snap.control_dt,
+                                  load=self.push_load(snap, rows))
             action = tau / rp.tau_max
         return np.clip(action, -1.0, 1.0).astype(np.float32)
 

@@ -5,7 +5,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from controllers.dynamic import AdaptiveISMC, DynamicParams, inverse_input_matrix
+from controllers.dynamic import AdaptiveISMC, DynamicParams, inverse_input_matrix, inverse_torque_matrix
 from controllers.presets import PAPER, TUNED
 from envs.transport.params import PAPER_ROBOT, PLAUSIBLE_ROBOT
 from envs.unicycle import UnicyclePlant, integrate_unicycle
@@ -53,6 +53,40 @@ def test_inverse_input_matrix_inverts_eq_39(robot):
     ctrl = AdaptiveISMC(DynamicParams(eta=1.0, gamma=0.0), robot=robot, n_robots=1)
     tau = ctrl.step(np.array([[0.0, 0.1]]), np.zeros((1, 2)), DT)
     assert tau[0, 0] > 0 > tau[0, 1]
+
+
+@pytest.mark.parametrize("robot", [PAPER_ROBOT, PLAUSIBLE_ROBOT], ids=["paper", "plausible"])
+def test_inverse_torque_matrix_inverts_eq_3s_b(robot):
+    r, b = robot.wheel_radius, robot.half_axle
+    np.testing.assert_allclose(np.array([[1, 1], [b, -b]]) / r @ inverse_torque_matrix(robot), np.eye(2), atol=1e-12)
+
+
+def test_a_known_load_fed_forward_removes_its_tracking_error():
+    # A constant 8 N push load (an object's Coulomb friction) and 0.2 N m of yaw on every robot,
+    # on a gentle V_d ramp that never saturates the wheels: fed forward as ``load`` it is
+    # cancelled from the first step (the errors are those of the unloaded plant); without it
+    # the robots fall behind while the integral builds up.
+    force = np.tile([8.0, 0.2], (3, 1))
+
+    def run(loaded, feed):
+        plant = UnicyclePlant(PAPER_ROBOT, 3, substep=0.01, disturbance=(lambda t, p, v: force) if loaded else None)
+        plant.reset(np.zeros((3, 3)))
+        ctrl = AdaptiveISMC(TUNED.dynamic, robot=PAPER_ROBOT, n_robots=3)
+        errors, torques = [], []
+        for k in range(100):
+            v_d = np.tile([min(0.004 * k, 0.06), 0.1 * np.sin(0.1 * k * DT)], (3, 1))
+            torques.append(ctrl.step(v_d, plant.velocity, DT, load=force if feed else None))
+            errors.append(v_d - plant.velocity)
+            plant.step(torques[-1], DT)
+        return np.abs(np.array(errors)).max(axis=(0, 1)), np.abs(np.array(torques)).max()
+
+    (free, free_tau), (fed, fed_tau), (unfed, _) = run(False, False), run(True, True), run(True, False)
+    assert fed_tau < PAPER_ROBOT.tau_max and free_tau < 0.5 * PAPER_ROBOT.tau_max  # no saturation
+    np.testing.assert_allclose(fed, free, rtol=1e-9, atol=1e-12)
+    assert unfed[0] > 0.02 and unfed[0] > 5 * fed[0]  # v error [m/s]
+    with pytest.raises(ValueError, match="load"):
+        AdaptiveISMC(TUNED.dynamic, robot=PAPER_ROBOT, n_robots=3).step(np.zeros((3, 2)), np.zeros((3, 2)), DT,
+                                                                        load=np.zeros((3, 3)))
 
 
 def test_equivalent_control_gives_the_held_torque_error_decay():

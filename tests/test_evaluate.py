@@ -44,9 +44,10 @@ def test_expert_results_follow_the_schema(tmp_path):
     ep = res["per_episode"][0]
     assert set(ep) == EPISODE
     assert ep["success"] is True and res["success_rate"] == 1.0
-    assert 0 < res["mean_tracking_rmse_m"] < 0.015 and res["max_tracking_error_m"] >= res["mean_tracking_rmse_m"]
-    # over approach and transport; the approach is tracked more tightly than the pushing
-    assert 0 < res["mean_reference_rmse_m"] < res["mean_tracking_rmse_m"]
+    # with the load feed-forward the push is tracked to a fraction of a millimetre (5 mm without it)
+    assert 0 < res["mean_tracking_rmse_m"] < 0.002 and res["max_tracking_error_m"] >= res["mean_tracking_rmse_m"]
+    # over approach and transport: the full-speed approach lags its reference more than the push
+    assert res["mean_tracking_rmse_m"] < res["mean_reference_rmse_m"] < 0.01
     assert res["model"] is None and res["task"] is None
     assert res["mean_episode_time_s"] == pytest.approx(ep["steps"] * 0.1)
     assert isinstance(res["collisions"], int) and res["mean_control_ms"] > 0

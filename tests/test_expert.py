@@ -17,10 +17,11 @@ FAST_ROBOT = RobotParams(v_max=2 * PAPER_ROBOT.v_max, omega_max=2 * PAPER_ROBOT.
 """The paper's robot with both speed limits doubled (0.16 m/s, 1.24 rad/s)."""
 
 
-def run_expert(scenario: str, mode: str, seed: int = 0, env=None, robot: RobotParams = PAPER_ROBOT):
+def run_expert(scenario: str, mode: str, seed: int = 0, env=None, robot: RobotParams = PAPER_ROBOT,
+               params: ExpertParams = ExpertParams()):
     env = env or transport_v1.parallel_env(scenario=scenario, action_mode=mode, robot=robot)
     env.reset(seed=seed)
-    policy = ExpertPolicy(env)
+    policy = ExpertPolicy(env, params)
     info = {}
     while env.agents:
         actions, _ = policy.predict(None)
@@ -39,12 +40,28 @@ def test_expert_solves_the_paper_runs(scenario, mode):
     assert policy.replans == 0 and [p.kind for p in policy.plans] == [
         "same_edge" if scenario == "paper_convex" else "notch"]
     errors = np.array(policy.transport_errors)
-    # Transport-phase tracking at the paper's scale (its Figs. 7-9: about 5 mm for the leader):
-    # measured 5.5-6.2 mm RMS (concave) and 5.9 / 10.6 mm (convex, velocity / torque).
-    assert np.sqrt(np.mean(errors**2)) < 0.015
-    assert np.sqrt(np.mean(errors[:, 0] ** 2)) < 0.01  # the leader
+    # Transport-phase tracking: issue 15's goal is every robot at 5 mm RMS or less (the paper's
+    # Figs. 7-9 show about 5 mm for the leader); measured 0.2-1.2 mm, with peaks of 1.3-5.3 mm.
+    assert np.all(np.sqrt(np.mean(errors**2, axis=0)) <= 0.005)
+    assert errors.max() < 0.01
     # The approach really happened: the robots started away from their proper points.
     assert np.hypot(*(np.array(env.scenario.robots)[:, :2] - policy.plans[0].proper_points).T).min() > 0.5
+
+
+def test_the_load_feed_forward_is_what_keeps_the_followers_on_their_reference():
+    # Torque mode, paper_convex: without the feed-forward of the object's Coulomb load the
+    # followers stand still against its static friction for the first 1-2 s of the push and
+    # fall about 4 cm behind (round 3's 10.6 mm RMS); with it they stay within a few mm.
+    _, fed, info = run_expert("paper_convex", "torque")
+    _, unfed, unfed_info = run_expert("paper_convex", "torque", params=ExpertParams(load_feedforward=0.0))
+    assert info["is_success"] and unfed_info["is_success"]
+    followers = [i for i, role in enumerate(fed.plans[0].roles) if role != 0]
+    assert np.array(fed.transport_errors)[:, followers].max() < 0.01
+    assert np.array(unfed.transport_errors)[:, followers].max() > 0.03
+    # velocity mode ignores it: the env's wheel servo carries the load
+    _, v_fed, _ = run_expert("paper_convex", "velocity")
+    _, v_unfed, _ = run_expert("paper_convex", "velocity", params=ExpertParams(load_feedforward=0.0))
+    np.testing.assert_array_equal(np.array(v_fed.transport_errors), np.array(v_unfed.transport_errors))
 
 
 @pytest.mark.parametrize("mode", ["velocity", "torque"])
@@ -53,8 +70,8 @@ def test_doubled_speed_limits_reach_the_expert_and_its_controllers(scenario, mod
     # With v_max = 0.16 m/s and omega_max = 1.24 rad/s every reference, the kinematic SMC's
     # saturation and the velocity-mode action scale are the robot's: the expert solves both paper
     # runs in both modes, with the same single plan, clearly sooner than at the paper's limits
-    # (measured 53.0 / 52.9 s against 70.0 / 69.9 s convex, 74.0 / 73.9 s against 111.1 s
-    # concave, velocity / torque; the references' acceleration bounds keep it from halving).
+    # (measured 42.7 s against 61.3 s convex, 62.3 s against 100.4 s concave, in both modes;
+    # the references' acceleration bounds keep it from halving).
     # Torque mode needs no more than tau_max = 1 N m for it: the robots' top speed is not the
     # limit, the 0.02 m/s^2 transport acceleration is.
     base_env, base, base_info = run_expert(scenario, mode)
@@ -135,6 +152,8 @@ def test_expert_params_are_validated():
         ExpertParams(preset="fast")
     with pytest.raises(ValueError, match="drift_distance"):
         ExpertParams(drift_distance=0.0)
+    with pytest.raises(ValueError, match="load_feedforward"):
+        ExpertParams(load_feedforward=float("nan"))
     with pytest.raises(ValueError, match="strategy"):
         ExpertParams(strategy={"resolution": 0.05})
     with pytest.raises(ValueError, match="StrategyParams.resolution"):

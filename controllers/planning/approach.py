@@ -41,13 +41,18 @@ from .timing import trapezoid
 class ApproachParams:
     """Margins and motion limits of the approach references."""
 
-    cruise_fraction: float = 0.8
+    cruise_fraction: float = 1.0
     """Reference speed cap as a fraction of v_max, and turn-rate cap as a fraction of
-    omega_max [-] (headroom for the tracking controller)."""
-    accel: float = 0.05
-    """Linear acceleration of the reference [m/s^2]."""
-    angular_accel: float = 0.5
-    """Angular acceleration of the reference [rad/s^2]."""
+    omega_max [-]. 1 (full speed, issue 15's "full v_max when far from any contact"): every
+    piece runs from rest to rest, so a robot that lags on a piece catches up at its end, and
+    the pieces keep R + object_margin from the object until the lead-in. Round 3 used 0.8
+    (headroom for the tracking controller), which made the approach 25 % longer."""
+    accel: float = 0.2
+    """Linear acceleration of the reference [m/s^2] (the robot can do 2.8 m/s^2 at tau_max;
+    round 3 used 0.05, 1.3 s to reach 0.064 m/s at every piece)."""
+    angular_accel: float = 0.8
+    """Angular acceleration of the reference [rad/s^2] (the paper's robot can do 1.19 rad/s^2 at
+    tau_max, ``RobotParams.tau_max``; round 3 used 0.5)."""
     object_slack: float = 0.01
     """Fallback inflation of the object, R - object_slack [m] (followers' proper points touch
     it): used when a lead-in path (below) does not exist, e.g. from a start that touches the object."""
@@ -87,7 +92,7 @@ class ApproachParams:
 
 
 DEFAULT_APPROACH = ApproachParams()
-"""Defaults: 80 % of the speed limits, 2-5 cm margins."""
+"""Defaults: the full speed limits, 2-5 cm margins."""
 
 
 def approach_space(object_vertices: Sequence[Sequence[float]] | None, obstacles: Sequence[PlannerObstacle],
