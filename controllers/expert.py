@@ -108,8 +108,8 @@ class ExpertParams:
     """Torque mode, transport phase: the fraction [-] of the object's nominal Coulomb load
     (``object_friction`` x ``object_mass`` x g from the snapshot [N]) that the followers in
     contact with the object, moving forward on their reference, feed forward to their wheels
-    (``AdaptiveISMC.step(load=)``: the known part of Eq. 3's tau_d), split equally among them
-    along their headings. Without it (0, the paper's ISMC alone) the followers stand still
+    (``AdaptiveISMC.step(load=)``: the known part of Eq. 3's tau_d), half each, along their
+    headings. Without it (0, the paper's ISMC alone) the followers stand still
     against the object's static friction for the first 1-2 s of a push while the integral
     builds up, fall 4 cm behind and overshoot. Velocity mode ignores it (the env's wheel servo
     carries the load)."""
@@ -236,9 +236,11 @@ class ExpertPolicy:
 
     def push_load(self, snap: Snapshot, rows: np.ndarray | None) -> np.ndarray | None:
         """(3, 2) known load rows (force along the heading [N], yaw moment [N m]) for the
-        ISMC in the transport phase: ``load_feedforward`` x object_friction x object_mass x g,
-        shared equally by the followers touching the object whose reference moves forward;
-        None in other phases, without such a follower, or with ``load_feedforward`` 0."""
+        ISMC in the transport phase: ``load_feedforward`` x object_friction x object_mass x g
+        in equal shares per follower, given to each follower that touches the object and whose
+        reference moves forward (a follower alone gets only its share: the whole load on one
+        side turned the object in a hard-suite run); None in other phases, without such a
+        follower, or with ``load_feedforward`` 0."""
         if self.phase != "transport" or rows is None or self.params.load_feedforward == 0:
             return None
         pushing = [i for i in self._followers if snap.robot_object_contact[i] and rows[i, 3] > 0]
@@ -246,7 +248,7 @@ class ExpertPolicy:
             return None
         force = self.params.load_feedforward * snap.object_friction * snap.object_mass * GRAVITY
         load = np.zeros((3, 2))
-        load[pushing, 0] = force / len(pushing)
+        load[pushing, 0] = force / len(self._followers)  # a lone pusher's half cannot turn the object
         return load
 
     def control(self, snap: Snapshot, rows: np.ndarray | None) -> np.ndarray:

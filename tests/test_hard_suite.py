@@ -45,3 +45,16 @@ def test_a_committed_result_reproduces():
     env = transport_v1.parallel_env(scenario=str(ROOT / "experiments" / "scenarios" / "hard" / "bar_broadside.yaml"))
     run = rollout(env, ExpertPolicy(env), seed=0)
     assert run.success == (row["success"] == "True") and run.steps == int(row["steps"])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["small_square", "goal_in_corner", "clutter_4"])
+def test_the_expert_solves_the_cases_round_4_could_not_plan(name):
+    """Round 4's expert never left the start on these (no formation on a 0.3 m square; a goal
+    nearer an obstacle or a wall than the footprint's circumradius): the corner formations and
+    the straight final leg solve them, and the episodes are deterministic, so the outcome is exact."""
+    env = transport_v1.parallel_env(scenario=str(ROOT / "experiments" / "scenarios" / "hard" / f"{name}.yaml"))
+    policy = ExpertPolicy(env)
+    run = rollout(env, policy, seed=0)
+    assert run.success and env.unwrapped.snapshot().collisions == 0
+    assert not any("planning failed" in why for _, why in policy.replan_reasons)

@@ -14,7 +14,8 @@ import yaml
 
 from controllers.planning import Formation, NoFormationError, assign_robots, proper_points
 from controllers.planning.approach import approach_space
-from controllers.planning.formation import PAPER_FORMATION, ccw_vertices, formation_candidates
+from controllers.planning.formation import PAPER_FORMATION, ccw_vertices, formation_candidates, ranked_formations
+from envs.transport.formation import disc_clearances
 from controllers.planning.theta_star import search
 from envs.transport.params import PAPER_ROBOT
 from envs.transport.scenario import CircleObstacle
@@ -183,3 +184,24 @@ def test_assignment_minimises_total_path_length():
     assert total(pinned) == pytest.approx(min(total(p) for p in perms if p[0] == 0))
     # the example is one where pinning the leader costs something
     assert total(pinned) > total(free) + 0.1
+
+
+def test_an_object_narrower_than_two_robots_gets_the_corner_formations_only_on_request():
+    # A 0.3 m square (the hard suite's small_square): no edge holds two followers (0.35 m needed)
+    # and opposite edges only squeeze, so the paper's construction has nothing; with
+    # corners=True the followers stand R outside the centres of two adjacent edges and push
+    # along the corner's bisector, 45 deg into both edges.
+    square = [[0.0, 0.0], [0.3, 0.0], [0.3, 0.3], [0.0, 0.3]]
+    assert formation_candidates(square, R) == []
+    with pytest.raises(NoFormationError):
+        ranked_formations(square, R, (0.0, 1.0))
+    found = ranked_formations(square, R, (1.0, 1.0), corners=True)
+    assert len(found) == 4 and {f.kind for f in found} == {"different_edges"}
+    best = found[0]
+    assert np.allclose(best.direction, np.array([1.0, 1.0]) / math.sqrt(2), atol=1e-12)
+    assert {tuple(np.round(q, 9)) for q in best.followers} == {(0.15, -0.15), (-0.15, 0.15)}
+    obj, pair = disc_clearances(best, square, R)
+    assert obj == pytest.approx(0.0, abs=1e-12) and pair >= PAPER_FORMATION.k_min
+    # on a larger rectangle the corner candidates come on top of the paper's, never instead
+    rect = SHAPES["rectangle"]
+    assert len(formation_candidates(rect, R, corners=True)) == len(formation_candidates(rect, R)) + 4

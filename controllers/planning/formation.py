@@ -81,10 +81,13 @@ def ranked_formations(vertices: Sequence[Sequence[float]], robot_radius: float,
                       arena: Sequence[float] | None = None, k: float = PAPER_FORMATION.k,
                       delta: float = PAPER_FORMATION.delta, min_push: float = PAPER_FORMATION.min_push,
                       obstacle_margin: float = PAPER_FORMATION.obstacle_margin,
-                      starts: np.ndarray | None = None, k_min: float = PAPER_FORMATION.k_min) -> list[Formation]:
+                      starts: np.ndarray | None = None, k_min: float = PAPER_FORMATION.k_min,
+                      corners: bool = False) -> list[Formation]:
     """Every feasible formation, best first (see :func:`proper_points` for the arguments and the
     order: u closest to ``direction``, then the least total distance from ``starts``), so that a
-    caller whose later planning fails for the best one can fall back on the next.
+    caller whose later planning fails for the best one can fall back on the next. ``corners``:
+    include the followers-round-a-corner formations (``formation_candidates``), the expert's
+    fallback where nothing else is feasible.
 
     Raises:
         NoFormationError: no candidate is feasible.
@@ -97,7 +100,7 @@ def ranked_formations(vertices: Sequence[Sequence[float]], robot_radius: float,
     V = ccw_vertices(vertices)
     tol = 1e-9
     scored = []
-    for f in formation_candidates(V, robot_radius, k, delta, min_push, k_min):
+    for f in formation_candidates(V, robot_radius, k, delta, min_push, k_min, corners=corners):
         c = formation_clearances(f, V, obstacles, arena if arena is not None else (math.inf, math.inf), robot_radius)
         if c["object"] < -tol or c["robots"] < k_min - tol or c["obstacles"] < obstacle_margin - tol:
             continue

@@ -258,7 +258,14 @@ def make_plan(snap: Snapshot, params: StrategyParams = DEFAULT_STRATEGY, failure
             found = [g for g in (close_in(h, vertices, R) for h in found) if g is not None]
         ranked += found
     if not ranked:
-        raise last if last is not None else PlanningError("no formation survived closing in on the object")
+        # An object too small for the paper's formations (a square narrower than two robots):
+        # the followers cradle one of its corners instead.
+        try:
+            ranked = ranked_formations(vertices, R, direction, obstacles=obstacles, arena=snap.arena, k=f.k,
+                                       delta=f.delta, min_push=f.min_push, obstacle_margin=f.obstacle_margin,
+                                       k_min=f.k_min, corners=True)
+        except NoFormationError:
+            raise last if last is not None else PlanningError("no formation survived closing in on the object") from None
     ranked.sort(key=lambda g: formation_cost(g, direction, snap, p, failures))
     errors = []
     for formation in ranked[:p.max_candidates]:

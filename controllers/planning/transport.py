@@ -66,6 +66,14 @@ class TransportParams:
     lead_in_tolerance: float = math.radians(10.0)
     """With a ``lead_in`` direction u: if u and the direction to the goal differ by more than
     this [rad], the path starts with a straight leg along u and turns toward the goal."""
+    final_legs: tuple[float, ...] = (0.3, 0.45, 0.6, 0.8, 1.0, 1.3, 1.6)
+    """Lengths [m] tried, shortest first, for the straight final leg when the goal lies within
+    the footprint's circumradius of an obstacle or a wall (so no path of the circle reaches it):
+    the path then ends at a staging point that the circle clears, and a final leg that the
+    rotated footprint sweeps clear of everything, checked exactly."""
+    final_directions: int = 24
+    """Directions tried for that final leg, evenly spaced, nearest the object's direction to
+    the goal first."""
 
     def __post_init__(self) -> None:
         for name in ("cruise_fraction", "omega_fraction", "accel", "ds"):
@@ -78,6 +86,10 @@ class TransportParams:
             raise ValueError(f"TransportParams.lateral_limit must lie in (0, 1), got {self.lateral_limit!r}")
         if not (math.isfinite(self.clearance_margin) and self.clearance_margin >= 0):
             raise ValueError(f"TransportParams.clearance_margin must be >= 0 [m], got {self.clearance_margin!r}")
+        if not (self.final_legs and all(isinstance(d, (int, float)) and d > 0 for d in self.final_legs)):
+            raise ValueError(f"TransportParams.final_legs must be a non-empty tuple of lengths > 0 [m], got {self.final_legs!r}")
+        if not (isinstance(self.final_directions, int) and self.final_directions >= 1):
+            raise ValueError(f"TransportParams.final_directions must be an integer >= 1, got {self.final_directions!r}")
 
 
 DEFAULT_TRANSPORT = TransportParams()
@@ -365,34 +377,84 @@ def plan_transport(formation_points: np.ndarray, object_vertices: Sequence[Seque
         rows[0, :, :2] = pts
         return TransportReference(np.zeros(1), rows, np.array([[c0[0], c0[1], 0.0]]), np.array([c0, goal]))
     lead = None if lead_in is None else np.asarray(lead_in, dtype=float) / float(np.hypot(*lead_in))
-    straight = _straight_clear(pieces, to_goal, obstacles, arena, margin)
-    off_axis = lead is not None and angle_between(lead, to_goal) > params.lead_in_tolerance
-    if lead is not None and (off_axis or not straight):
-        space = FreeSpace([(ob, rho + margin) for ob in obstacles], arena, rho + margin, resolution)
-        path = _lead_in_path(c0, lead, goal, space, _lateral_extent(pts, c0, np.array([c0, c0 + lead])), params)
-    elif straight:
-        path = np.array([c0, goal])
-    else:
-        space = FreeSpace([(ob, rho + margin) for ob in obstacles], arena, rho + margin, resolution)
+    spaces: list[FreeSpace] = []
+
+    def free() -> FreeSpace:  # built on first use: a straight push needs none
+        if not spaces:
+            spaces.append(FreeSpace([(ob, rho + margin) for ob in obstacles], arena, rho + margin, resolution))
+        return spaces[0]
+
+    def route(target: np.ndarray, straight: bool) -> np.ndarray:
+        """The centroid's polyline to ``target``; ``straight``: the footprint sweeps clear."""
+        to_target = target - c0
+        off_axis = lead is not None and angle_between(lead, to_target) > params.lead_in_tolerance
+        if lead is not None and (off_axis or not straight):
+            return _lead_in_path(c0, lead, target, free(), _lateral_extent(pts, c0, np.array([c0, c0 + lead])), params)
+        if straight:
+            return np.array([c0, target])
         try:
             # The bare (Lazy) Theta* path: few corners, each half a cell or more off the inflated
             # obstacles; the rubber-banded one wraps round corners in many short segments that
             # leave no room for the formation's turns.
-            path = shortcut(space, search(space, c0, goal, refine=False).path)
-            path = merge_corners(path, space, _lateral_extent(pts, c0, path), params)
+            path = shortcut(free(), search(free(), c0, target, refine=False).path)
+            return merge_corners(path, free(), _lateral_extent(pts, c0, path), params)
         except NoPathError as err:
             raise NoPathError(f"no path for the formation's footprint (circumradius {rho:.2f} m about the "
                               f"object's centroid): {err}") from None
 
+    try:
+        return _time_scale(route(goal, _straight_clear(pieces, to_goal, obstacles, arena, margin)), pts, c0, rho,
+                           obstacles, arena, v_max, omega_max, params)
+    except NoPathError as err:
+        if free().point_clear(goal):
+            raise
+        first = err
+    # The goal is within the circumradius of an obstacle or a wall: end with a straight final leg
+    # that the footprint itself (rotated as the formation arrives) sweeps clear of.
+    ahead = math.atan2(to_goal[1], to_goal[0])
+    offsets = sorted((2 * math.pi * j / params.final_directions for j in range(params.final_directions)),
+                     key=lambda o: abs(wrap_angle(o)))
+    for offset in offsets:
+        heading = ahead + offset
+        e = np.array([math.cos(heading), math.sin(heading)])
+        for leg in params.final_legs:
+            staging = goal - leg * e
+            if not free().point_clear(staging):
+                continue
+            try:
+                path = np.vstack([route(staging, _straight_clear(pieces, staging - c0, obstacles, arena, margin)), goal])
+            except NoPathError:
+                continue
+            psi0 = math.atan2(path[1, 1] - path[0, 1], path[1, 0] - path[0, 0])
+            turned = [shapely.affinity.translate(shapely.affinity.rotate(q, heading - psi0, origin=tuple(c0), use_radians=True),
+                                                 *(staging - c0)) for q in pieces]
+            if not _straight_clear(turned, goal - staging, obstacles, arena, margin):
+                break  # a longer leg along this direction sweeps a superset: try the next direction
+            try:
+                return _time_scale(merge_corners(path, free(), _lateral_extent(pts, c0, path), params) if len(path) > 3
+                                   else path, pts, c0, rho, obstacles, arena, v_max, omega_max, params, final_leg=leg)
+            except NoPathError:
+                continue
+    raise NoPathError(f"{first}; and no straight final leg to the goal ({params.final_directions} directions, legs "
+                      f"of {min(params.final_legs)}-{max(params.final_legs)} m) sweeps the footprint clear")
+
+
+def _time_scale(path: np.ndarray, pts: np.ndarray, c0: np.ndarray, rho: float, obstacles: Sequence[PlannerObstacle],
+                arena: tuple[float, float], v_max: float, omega_max: float, params: TransportParams,
+                final_leg: float = 0.0) -> TransportReference:
+    """The rigid formation's timed reference along the centroid's polyline ``path`` (module
+    docstring: smoothed corners, speed caps, rest to rest). Smoothed corners must keep the
+    centre ``rho`` [m] from obstacles and walls, except on the last ``final_leg`` [m] of the
+    path (a final leg that the caller has checked with the footprint itself)."""
     psi0 = math.atan2(path[1, 1] - path[0, 1], path[1, 0] - path[0, 0])
     a, b = _body_offsets(pts, c0, psi0)
     s, x, y, psi, kappa = _centreline(path, float(np.max(np.abs(b))) if len(b) else 0.0, params)
     if len(path) > 2:
-        centre = np.column_stack([x, y])
+        centre = np.column_stack([x, y])[s <= s[-1] - final_leg]
         for ob in obstacles:
             if float(np.min(obstacle_distance(obstacle_shape(ob), centre))) < rho:
                 raise NoPathError("smoothed transport corners cut within the footprint's radius of an obstacle")
-        if np.min(np.concatenate([x, y, arena[0] - x, arena[1] - y])) < rho:
+        if np.min(np.concatenate([centre.ravel(), (np.asarray(arena) - centre).ravel()])) < rho:
             raise NoPathError("smoothed transport corners cut within the footprint's radius of a wall")
 
     ka, kb = kappa[:, None] * a[None, :], kappa[:, None] * b[None, :]  # (N, 3)

@@ -13,7 +13,10 @@ direction u and the two followers behind:
   (k shrunk to L_j - 2R on shorter edges, down to ``k_min``), centres R outside the edge;
   u = n_in,j.
 - ``"different_edges"`` (Sec. 2b, Eqs. 18-25): followers R outside the centres of edges j and
-  j+2 (j and j+1 for a triangle); u = rot(+90 deg) of q_2 - q_1 (Eqs. 22, 24-25).
+  j+2 (j and j+1 for a triangle); u = rot(+90 deg) of q_2 - q_1 (Eqs. 22, 24-25). With
+  ``corners=True`` (not the paper's; the planner's fallback where nothing else is feasible, e.g.
+  a square narrower than two robots) also on adjacent edges j and j+1 of any object: the
+  followers cradle a corner in a V and push along its bisector.
 - ``"notch"`` (Sec. 2c, Eqs. 7-8): a 2a/2b formation whose leader, instead of the apex, nests
   in a concave corner X_c of the far side, at d_XR = R / sin(phi/2) along the notch's outward
   bisector (phi = the notch's opening angle outside the object, Eq. 8). Taken when the line
@@ -170,11 +173,13 @@ def disc_clearances(f: Formation, vertices, robot_radius: float) -> tuple[float,
 
 def formation_candidates(vertices: Sequence[Sequence[float]], robot_radius: float, k: float = PAPER_FORMATION.k,
                          delta: float = PAPER_FORMATION.delta, min_push: float = PAPER_FORMATION.min_push,
-                         k_min: float = PAPER_FORMATION.k_min) -> list[Formation]:
+                         k_min: float = PAPER_FORMATION.k_min, corners: bool = False) -> list[Formation]:
     """Every 2a and 2b formation (with 2c nesting where it applies), before any clearance test.
 
     2a on edge j uses the gap k, or L_j - 2R when the edge is shorter than k + 2R and that is at
     least ``k_min``. 2b candidates whose followers do not push usefully (``min_push``) are left out.
+    ``corners``: also the 2b formations on adjacent edges (j, j+1) of objects with more than
+    three corners (module docstring).
     """
     if not (math.isfinite(robot_radius) and robot_radius > 0):
         raise ValueError(f"robot_radius must be > 0 [m], got {robot_radius!r}")
@@ -207,11 +212,12 @@ def formation_candidates(vertices: Sequence[Sequence[float]], robot_radius: floa
             q1 = C[j] - 0.5 * d_rr * e[j] + R * n_out[j]
             q2 = C[j] + 0.5 * d_rr * e[j] + R * n_out[j]
             finish(q1, q2, n_in[j].copy(), "same_edge", (j, j))
-        m_edge = (j + 1) % n if n == 3 else (j + 2) % n
-        q1 = C[j] + R * n_out[j]                           # Eqs. 18-21
-        q2 = C[m_edge] + R * n_out[m_edge]
-        phi12 = math.atan2(q2[1] - q1[1], q2[0] - q1[0])   # Eq. 22
-        u = np.array([math.cos(phi12 + math.pi / 2), math.sin(phi12 + math.pi / 2)])
-        if n_in[j] @ u >= min_push and n_in[m_edge] @ u >= min_push:
-            finish(q1, q2, u, "different_edges", (j, m_edge))
+        partners = [(j + 1) % n] if n == 3 else [(j + 2) % n, (j + 1) % n] if corners else [(j + 2) % n]
+        for m_edge in partners:
+            q1 = C[j] + R * n_out[j]                           # Eqs. 18-21
+            q2 = C[m_edge] + R * n_out[m_edge]
+            phi12 = math.atan2(q2[1] - q1[1], q2[0] - q1[0])   # Eq. 22
+            u = np.array([math.cos(phi12 + math.pi / 2), math.sin(phi12 + math.pi / 2)])
+            if n_in[j] @ u >= min_push and n_in[m_edge] @ u >= min_push:
+                finish(q1, q2, u, "different_edges", (j, m_edge))
     return out
