@@ -257,7 +257,8 @@ def _run_folder(exp: Experiment, out: os.PathLike | None, resume: bool) -> pathl
         saved = run_dir / "config.yml"
         if not saved.is_file():
             raise ConfigError(f"--resume: {str(run_dir)!r} has no config.yml (not a run folder)")
-        if yaml.safe_load(saved.read_text()) != exp.resolved:
+        # compared as written: YAML has no tuples (per-scenario budgets are pairs)
+        if yaml.safe_load(saved.read_text()) != yaml.safe_load(yaml.safe_dump(exp.resolved, sort_keys=False)):
             raise ConfigError(f"--resume: the config differs from the one {str(run_dir)!r} was started with")
     else:
         run_dir = pathlib.Path(out) if out is not None else pathlib.Path("runs") / f"{exp.name}-{time.strftime('%Y%m%d-%H%M%S')}"

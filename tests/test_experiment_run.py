@@ -19,6 +19,7 @@ import pytest
 import yaml
 
 from experiments import run as runner
+from experiments.config import ConfigError, load_config
 from experiments.summary import SUMMARY_KEYS, summary_rows, t_interval, wilson_interval
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
@@ -240,6 +241,23 @@ def test_resume_needs_the_same_config_and_a_new_run_an_empty_folder(tmp_path, ca
     empty.mkdir()
     assert runner.main([str(changed), "--resume", "--out", str(empty), "--quiet"]) == 2
     assert "no config.yml" in capsys.readouterr().err and not any(empty.iterdir())
+
+
+def test_resume_accepts_its_own_config_with_per_scenario_budgets(tmp_path):
+    # config.yml writes the budgets' (label, steps) pairs as YAML lists; a resume compares the
+    # config as written, so a run with per-scenario budgets can be resumed (it could not be).
+    path = tmp_path / "budgets.yaml"
+    path.write_text("name: budgets\nscenarios: [paper_convex, paper_concave]\n"
+                    "policies:\n  - expert\n  - {name: ppo, timesteps: {paper_convex: 300}}\n")
+    exp = load_config(path)
+    out = tmp_path / "run"
+    out.mkdir()
+    (out / "config.yml").write_text(yaml.safe_dump(exp.resolved, sort_keys=False))
+    assert runner._run_folder(exp, out, resume=True) == out.absolute()
+    changed = tmp_path / "changed.yaml"
+    changed.write_text(path.read_text().replace("300", "400"))
+    with pytest.raises(ConfigError, match="differs"):
+        runner._run_folder(load_config(changed), out, resume=True)
 
 
 # ---------------------------------------------------------------------- config errors
@@ -479,8 +497,6 @@ def test_a_scenario_yaml_path_runs_end_to_end(tmp_path, capsys):
 
 
 def test_per_scenario_budgets_train_only_those_scenarios(tmp_path):
-    from experiments.config import ConfigError, load_config
-
     path = tmp_path / "tiers.yaml"
     path.write_text(
         "name: tiers\nscenarios: [paper_convex, {name: push, seeds: [0, 2]}]\n"
