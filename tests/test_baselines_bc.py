@@ -156,9 +156,9 @@ def test_behaviour_clone_fits_expert_velocity_commands():
 
     torch.set_num_threads(1)
     # Noise 0.1: with 0.2 the velocity-mode expert re-plans on object drift under the round-3
-    # physics (about 127 s per episode instead of 77 s), and the clone then fits 0.32 of the
-    # initial loss instead of 0.06; with 0.1 it needs no re-plan (three 77 s episodes).
-    data = collect_demonstrations(factory(scenario="paper_convex", mode="velocity"), steps=2100, seed=500, noise=0.1)
+    # physics, and the clone then fits 0.32 of the initial loss instead of 0.06; with 0.1 it
+    # needs no re-plan. 1700 steps: two 61 s episodes and most of a third (round 5's expert).
+    data = collect_demonstrations(factory(scenario="paper_convex", mode="velocity"), steps=1700, seed=500, noise=0.1)
     episodes = len(data["episode_seeds"])
     assert episodes == 3 and data["episode_success"].all()
     model = ppo_for(lambda: CentralTransportEnv(scenario="paper_convex", action_mode="velocity"))
@@ -175,7 +175,7 @@ def test_behaviour_clone_fits_expert_velocity_commands():
     assert [row[0] for row in logged] == list(range(30))
     constant = float(np.mean((act[val] - act[~val].mean(axis=0)) ** 2))  # the best input-blind answer
     final = history["val_loss"][-1]
-    # Measured with init seeds 0-2: final / initial 0.059-0.061 (0.2 leaves a ~3x margin).
+    # Measured with init seeds 0-2: final / initial 0.056-0.060 (0.2 leaves a ~3x margin).
     assert final < 0.2 * history["initial_val_loss"] and final < 0.25 * constant
     assert history["train_loss"][-1] < 0.2 * history["train_loss"][0]
     with torch.no_grad():

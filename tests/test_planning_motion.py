@@ -89,6 +89,18 @@ def test_crossing_robots_wait_instead_of_colliding():
     assert min_pair_distance(rows0) < 2 * R
 
 
+def check_transport_rates(ref, goal):
+    """The invariants of check_transport that hold on any path (speed caps, strictly forward,
+    no jumps, the object ends at the goal); returns the samples."""
+    times, rows = samples(ref, ref.duration)
+    moving = (times > 0.5) & (times < ref.duration - 0.5)
+    assert np.all(rows[:, :, 3] <= DEFAULT_TRANSPORT.cruise_fraction * V_MAX + 1e-9) and np.all(rows[moving, :, 3] > 0)
+    jumps = np.abs(np.diff(rows[:, :, :3], axis=0))
+    assert jumps[..., :2].max() <= V_MAX * DT + 1e-9 and jumps[..., 2].max() <= W_MAX * DT + 1e-9
+    assert np.allclose(ref.object_pose(ref.duration)[:2], goal, atol=1e-6)
+    return times, rows
+
+
 def check_transport(ref, V, formation, obstacles, arena, goal):
     times, rows = samples(ref, ref.duration)
     cruise = DEFAULT_TRANSPORT.cruise_fraction * V_MAX
@@ -225,12 +237,7 @@ def test_lead_in_when_the_way_ahead_is_blocked_and_turns_across_pi():
     assert np.allclose(first / np.hypot(*first), f.direction, atol=1e-9) and len(ref.path) >= 3
     # (The full check_transport is not used here: its acceleration bounds, sized for single
     # turns, are exceeded on such S-shaped detours with or without the lead-in.)
-    times, rows = samples(ref, ref.duration)
-    moving = (times > 0.5) & (times < ref.duration - 0.5)
-    assert np.all(rows[:, :, 3] <= DEFAULT_TRANSPORT.cruise_fraction * V_MAX + 1e-9) and np.all(rows[moving, :, 3] > 0)
-    jumps = np.abs(np.diff(rows[:, :, :3], axis=0))
-    assert jumps[..., :2].max() <= V_MAX * DT + 1e-9 and jumps[..., 2].max() <= W_MAX * DT + 1e-9
-    assert np.allclose(ref.object_pose(ref.duration)[:2], goal, atol=1e-6)
+    times, rows = check_transport_rates(ref, goal)
     bare = plan_transport(f.points, V, goal, [disc], arena, R, V_MAX, W_MAX).path
     assert abs(math.atan2(*(bare[1] - bare[0])[::-1]) - math.pi / 2) > math.radians(5)
     # A formation heading -x that turns toward -y crosses heading +-pi: the reference stays
@@ -266,12 +273,7 @@ def test_a_goal_nearer_a_wall_than_the_footprint_circle_ends_with_a_straight_fin
     assert min(abs(np.hypot(*leg) - d) for d in DEFAULT_TRANSPORT.final_legs) < 1e-9  # one of the legs tried
     # (check_transport's angular-acceleration bound, sized for one turn, does not fit the short
     # blend where the final leg meets the path; the other invariants are checked here.)
-    times, rows = samples(ref, ref.duration)
-    moving = (times > 0.5) & (times < ref.duration - 0.5)
-    assert np.all(rows[:, :, 3] <= DEFAULT_TRANSPORT.cruise_fraction * V_MAX + 1e-9) and np.all(rows[moving, :, 3] > 0)
-    jumps = np.abs(np.diff(rows[:, :, :3], axis=0))
-    assert jumps[..., :2].max() <= V_MAX * DT + 1e-9 and jumps[..., 2].max() <= W_MAX * DT + 1e-9
-    assert np.allclose(ref.object_pose(ref.duration)[:2], goal, atol=1e-6)
+    times, rows = check_transport_rates(ref, goal)
     # the footprint stays inside the arena: every robot disc and the object at every sample
     assert np.all(rows[:, :, :2] >= R - 1e-9) and np.all(rows[:, :, :2] <= np.array(arena) - R + 1e-9)
     box = shapely.box(0, 0, *arena)
