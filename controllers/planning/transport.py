@@ -7,7 +7,11 @@ centroid c; its path is
    and walls (checked exactly: the union of the convex hulls of each footprint piece at both
    ends); this is the paper's case (Eqs. 45-50: a straight line of waypoints);
 2. otherwise a Lazy Theta* path of c with obstacles and walls inflated by the footprint's
-   circumradius about c (+ ``clearance_margin``), so that every orientation is safe.
+   circumradius about c (+ ``clearance_margin``), so that every orientation is safe;
+3. when the goal itself lies within that circumradius of an obstacle or a wall (so 2 cannot
+   reach it), such a path to a staging point and a straight final leg to the goal that the
+   footprint, rotated as the formation arrives, sweeps clear of (checked exactly as in 1;
+   ``TransportParams.final_legs``, ``final_directions``; docs/method.md section 4e).
 
 Corners (design choice, docs/planning.md): smoothed, never stop-and-re-form. Each corner of
 turn angle theta becomes a symmetric "smootherstep" turn: heading psi(sigma) = psi_0 + theta
