@@ -74,6 +74,22 @@ def test_family_draws_are_seeded_and_every_kind_appears():
     assert {sc.kind for sc in a} == {"convex", "L", "T", "U", "notched"}
 
 
+def test_random_wide_is_random_with_every_shape_family():
+    env = transport_v1.parallel_env(scenario="random_wide")
+    kinds = set()
+    for seed in range(40):
+        env.reset(seed=seed)
+        assert env.unwrapped.episode_family == "random_wide" and env.unwrapped.scenario.name == "random_wide"
+        kinds.add(env.unwrapped.scenario.kind)
+    assert {"bar", "cross", "star"} <= kinds
+    twin = transport_v1.parallel_env(scenario="random_wide")
+    twin.reset(seed=39)
+    assert twin.unwrapped.scenario == env.unwrapped.scenario  # seeded
+    # the same seed in `random` draws from the five default kinds only
+    assert draw_scenario("random", np.random.default_rng(0), robot_radius=R) != \
+        draw_scenario("random_wide", np.random.default_rng(0), robot_radius=R)
+
+
 def test_push_params_are_checked_and_too_small_arenas_fail_with_the_reason():
     with pytest.raises(ValueError, match="PushScenarioParams.goal_distance"):
         PushScenarioParams(goal_distance=(2.0, 1.0))
@@ -92,7 +108,8 @@ def test_push_params_are_checked_and_too_small_arenas_fail_with_the_reason():
 
 
 def test_each_family_has_its_episode_length_and_an_explicit_one_wins():
-    for scenario, cycles in (("push", 600), ("push_turn", 800), ("random", 4000), ("paper_convex", 4000)):
+    for scenario, cycles in (("push", 600), ("push_turn", 800), ("random", 4000), ("random_wide", 4000),
+                             ("paper_convex", 4000)):
         assert transport_v1.parallel_env(scenario=scenario).unwrapped.max_cycles == cycles
     assert transport_v1.parallel_env(scenario="push", max_cycles=50).unwrapped.max_cycles == 50
     env = transport_v1.parallel_env(scenario="push", max_cycles=5)

@@ -24,7 +24,9 @@ from envs.transport.scenario import (
     DEFAULT_DENSITY,
     DEFAULT_FRICTION,
     DEFAULT_GOAL_TOLERANCE,
+    GENERATOR_KINDS,
     RANDOM_KINDS,
+    WIDE_KINDS,
     CircleObstacle,
     PolygonObstacle,
     Scenario,
@@ -423,6 +425,35 @@ def test_random_shapes_are_convex_or_really_concave(drawn):
                     Polygon(o.vertices).convex_hull.area, rel=1e-9)
 
 
+def test_the_wide_generator_draws_bars_crosses_and_stars_and_random_never_does(drawn):
+    # The random_wide family's params: every kind, equally likely, and up to 5 obstacles.
+    from envs.transport.families import WIDE_PARAMS
+
+    assert not {s.kind for s in drawn} & set(WIDE_KINDS)
+    wide = [random_scenario(np.random.default_rng(seed), robot_radius=R, params=WIDE_PARAMS) for seed in range(120)]
+    assert {s.kind for s in wide} == set(GENERATOR_KINDS)
+    assert max(len(s.obstacles) for s in wide) == 5
+    for s in wide:
+        polygon = Polygon(s.object_vertices)
+        convex = polygon.area == pytest.approx(polygon.convex_hull.area, rel=1e-9)
+        assert convex == (s.kind in ("convex", "bar")), s.kind
+        assert load(s.to_dict()) == s  # the kind passes load validation (a bar is convex)
+        if s.kind == "bar":
+            box = polygon.minimum_rotated_rectangle
+            edges = np.hypot(*np.diff(np.array(box.exterior.coords), axis=0).T)[:2]
+            assert 4.0 - 1e-9 <= edges.max() / edges.min() <= 6.0 + 1e-9
+            assert 0.8 - 1e-9 <= 2 * geometry.circumradius(s.object_vertices, s.object_centroid) <= 1.0 + 1e-9
+        elif s.kind == "cross":
+            assert len(s.object_vertices) == 12
+        elif s.kind == "star":
+            assert len(s.object_vertices) in (10, 12)
+    with pytest.raises(ValueError, match="kinds must be a non-empty subset"):
+        RandomScenarioParams(kinds=("bar", "ring"))
+    assert load({**BASE, "kind": "bar"}).kind == "bar"  # the 1 m x 0.5 m box is convex: "bar" is accepted
+    with pytest.raises(ValueError, match="contradicts"):
+        load({**BASE, "kind": "cross"})
+
+
 def test_random_corridor_invariants(drawn):
     margin = DEFAULT_RANDOM_PARAMS.margin
     width, height = DEFAULT_RANDOM_PARAMS.arena
@@ -705,7 +736,7 @@ def test_resolver_names_paths_and_seed_ranges(tmp_path):
 
 @pytest.mark.parametrize("entry,field,message", [
     ("paper_round", "", "'paper_round' is neither a built-in (paper_convex, paper_concave, random, push, "
-                           "push_turn, approach) nor a file"),
+                           "push_turn, approach, random_wide) nor a file"),
     ({"name": "random", "seeds": [2, 2]}, "seeds", "0 <= start < stop"),
     ({"name": "random", "seeds": [0]}, "seeds", "must be [start, stop]"),
     ({"name": "random", "seeds": [0, 1.5]}, "seeds", "of integers"),

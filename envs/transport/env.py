@@ -164,7 +164,7 @@ class TransportEnv(ParallelEnv, EzPickle):
       within ``families.APPROACH_TOLERANCE``, 0.05 m, of the object).
     * Truncation (all agents): ``max_cycles`` steps (by default the family's:
       ``families.DEFAULT_MAX_CYCLES``, push 600, push_turn 800, approach 1500; 4000 = 400 s for
-      ``random`` and fixed scenarios, ``DEFAULT_MAX_CYCLES``).
+      ``random``, ``random_wide`` and fixed scenarios, ``DEFAULT_MAX_CYCLES``).
 
     ## Infos
     Every entry is a flat number or bool (no nested dicts or strings, so TorchRL's

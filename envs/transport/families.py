@@ -6,6 +6,7 @@
 | ``push_turn`` | as ``push`` | none | 1-2 m, up to +-45 degrees off u | 0.1 m | 800 |
 | ``approach`` | anywhere free | none | none: success is every robot within ``APPROACH_TOLERANCE`` of the object | 0.05 m | 1500 |
 | ``random`` | anywhere free (``envs.transport.generator``) | 0-4 | 1.5-4 m, maybe round a bend | 0.1 m | 4000 |
+| ``random_wide`` | as ``random``, with bars, crosses and stars among the objects | 0-5 | as ``random`` | 0.1 m | 4000 |
 
 ``push`` and ``push_turn`` isolate the transport: the approach is done, the robots stand where
 the paper's planner puts them (a formation of ``envs.transport.formation``, Sec. 2a-2c, drawn
@@ -15,7 +16,10 @@ obstacles, where an episode succeeds once the three robots have gathered at the 
 robot's disc within ``APPROACH_TOLERANCE`` of it, as the expert's robots stand on their proper
 points) and the progress reward pays for the mean robot-object gap closing (see
 ``envs.transport.env.RewardWeights``); the drawn goal is still observed but plays no part.
-``random`` is the full task. Each family has its own parameters
+``random`` is the full task; ``random_wide`` (issue 15) widens it to every shape family of the
+generator (``GENERATOR_KINDS``: slender bars, crosses and stars as well, each kind equally
+likely) and one more obstacle, so that the expert is tested off the generator it was developed
+on. Each family has its own parameters
 (``PushScenarioParams``, ``RandomScenarioParams``), given as the env's ``generator=`` argument.
 
 ``draw_scenario(name, rng, robot_radius, params)`` is the one entry point the env calls; every
@@ -32,7 +36,7 @@ import numpy as np
 from . import geometry
 from .formation import PAPER_FORMATION, FormationParams, disc_clearances, formation_candidates
 from .generator import DEFAULT_RANDOM_PARAMS, RandomScenarioParams, draw_object, random_scenario
-from .scenario import FAMILY_NAMES, Scenario, load_scenario, require_robot_radius
+from .scenario import FAMILY_NAMES, GENERATOR_KINDS, Scenario, load_scenario, require_robot_radius
 
 
 @dataclasses.dataclass(frozen=True)
@@ -93,13 +97,17 @@ PUSH_PARAMS = PushScenarioParams()
 PUSH_TURN_PARAMS = PushScenarioParams(turn=(0.0, math.pi / 4))
 """The ``push_turn`` family: the goal up to 45 degrees off the transport direction."""
 
+WIDE_PARAMS = RandomScenarioParams(kinds=GENERATOR_KINDS, max_obstacles=5)
+"""The ``random_wide`` family (issue 15): the full task with every shape family of the generator
+(bars of aspect 4-6, crosses and stars besides ``random``'s convex, L, T, U and notched objects,
+each kind equally likely) and up to 5 obstacles instead of 4."""
 DEFAULT_PARAMS = {"random": DEFAULT_RANDOM_PARAMS, "push": PUSH_PARAMS, "push_turn": PUSH_TURN_PARAMS,
-                  "approach": APPROACH_PARAMS}
+                  "approach": APPROACH_PARAMS, "random_wide": WIDE_PARAMS}
 """Each family's default ``generator`` params."""
 PARAMS_TYPES = {"random": RandomScenarioParams, "push": PushScenarioParams, "push_turn": PushScenarioParams,
-                "approach": RandomScenarioParams}
+                "approach": RandomScenarioParams, "random_wide": RandomScenarioParams}
 """The params type each family takes."""
-DEFAULT_MAX_CYCLES = {"random": 4000, "push": 600, "push_turn": 800, "approach": 1500}
+DEFAULT_MAX_CYCLES = {"random": 4000, "push": 600, "push_turn": 800, "approach": 1500, "random_wide": 4000}
 """Each family's episode length when the env is given no ``max_cycles`` [steps of 0.1 s]. A
 push covers its 1-2 m in 25 s at the paper's 0.08 m/s; 600 steps (60 s) leave room for a
 slow start and the final approach to the tolerance, 800 for the turn as well. An approach
@@ -186,7 +194,7 @@ def draw_scenario(name: str, rng: np.random.Generator, *, robot_radius: float, p
     params = DEFAULT_PARAMS[name] if params is None else params
     if not isinstance(params, PARAMS_TYPES[name]):
         raise TypeError(f"family {name!r} takes {PARAMS_TYPES[name].__name__} params, got {type(params).__name__}")
-    if name in ("random", "approach"):
+    if name in ("random", "approach", "random_wide"):
         drawn = random_scenario(rng, robot_radius=robot_radius, params=params)
         return drawn if name == "random" else dataclasses.replace(drawn, name=name)
     return push_scenario(rng, robot_radius=robot_radius, params=params, name=name)

@@ -26,6 +26,8 @@ from envs.transport.scenario import (
     N_ROBOTS,
     OBJECT_FRICTION_RANGE,
     OBJECT_MASS_RANGE,
+    CONVEX_KINDS,
+    GENERATOR_KINDS,
     RANDOM_KINDS,
     CircleObstacle,
     Obstacle,
@@ -50,7 +52,8 @@ class RandomScenarioParams:
     arena: tuple[float, float] = (6.0, 6.0)
     """Arena (width, height) [m]."""
     kinds: tuple[str, ...] = RANDOM_KINDS
-    """Object shape families to draw from, uniformly (a subset of ``RANDOM_KINDS``)."""
+    """Object shape families to draw from, uniformly (a subset of ``GENERATOR_KINDS``; the
+    default ``RANDOM_KINDS`` leaves out the bars, crosses and stars of ``WIDE_KINDS``)."""
     object_size: tuple[float, float] = (0.4, 1.0)
     """Range of the object's size across: twice its circumradius about the centroid [m]."""
     concave_min_size: float = 0.55
@@ -58,6 +61,8 @@ class RandomScenarioParams:
     and notches narrower than a robot, and no formation of the paper's method (two followers
     and a leader, all touching the object from outside) fits them: with 0.15 m robots, 29 of
     the first 300 draws with the 0.4 m lower bound had none, all of them below 0.52 m."""
+    bar_min_size: float = 0.8
+    """Smallest length of a bar (kind "bar") [m]: at aspect 4-6 a 0.8 m bar is 0.13-0.2 m wide."""
     convex_corners: tuple[int, int] = (3, 8)
     """Range (inclusive) of the corner count of a convex object [-]."""
     object_mass: tuple[float, float] = (2.0, 4.0)
@@ -112,9 +117,9 @@ class RandomScenarioParams:
         if len(self.arena) != 2 or not all(math.isfinite(a) and 0 < a <= MAX_ARENA_SIDE for a in self.arena):
             raise ValueError(f"RandomScenarioParams.arena must be 2 numbers in (0, {MAX_ARENA_SIDE:g}] "
                              f"[m] (scenario.MAX_ARENA_SIDE), got {self.arena}")
-        if not self.kinds or any(k not in RANDOM_KINDS for k in self.kinds):
+        if not self.kinds or any(k not in GENERATOR_KINDS for k in self.kinds):
             raise ValueError(f"RandomScenarioParams.kinds must be a non-empty subset of "
-                             f"{RANDOM_KINDS}, got {self.kinds}")
+                             f"{GENERATOR_KINDS}, got {self.kinds}")
         check_range("object_size", 1e-3)
         if not (math.isfinite(self.concave_min_size) and 0 < self.concave_min_size <= self.object_size[1]):
             raise ValueError("RandomScenarioParams.concave_min_size must lie in (0, object_size[1]] [m], "
@@ -198,7 +203,23 @@ def _concave_template(rng: np.random.Generator, kind: str) -> np.ndarray:
         centre = rng.uniform(0.5 - (0.5 - width / 2) * 0.5, 0.5 + (0.5 - width / 2) * 0.5)
         return np.array([(0, 0), (1, 0), (1, h), (centre + width / 2, h), (centre, h - depth),
                          (centre - width / 2, h), (0, h)])
+    if kind == "cross":  # a plus: two arms of relative width w across the unit box
+        w = rng.uniform(0.3, 0.45)
+        a, b = 0.5 - w / 2, 0.5 + w / 2
+        return np.array([(a, 0), (b, 0), (b, a), (1, a), (1, b), (b, b), (b, 1), (a, 1), (a, b),
+                         (0, b), (0, a), (a, a)])
+    if kind == "star":  # 5 or 6 points, inner radius 0.45-0.6 of the outer
+        points, inner = int(rng.integers(5, 7)), rng.uniform(0.45, 0.6)
+        angles = np.pi / points * np.arange(2 * points)
+        radii = np.where(np.arange(2 * points) % 2 == 0, 1.0, inner)
+        return np.column_stack([radii * np.cos(angles), radii * np.sin(angles)])
     raise ValueError(f"unknown object kind {kind!r}")
+
+
+def _bar_template(rng: np.random.Generator) -> np.ndarray:
+    """A rectangle of length 1 and aspect ratio 4-6 (CCW)."""
+    width = 1.0 / rng.uniform(4.0, 6.0)
+    return np.array([(0, 0), (1, 0), (1, width), (0, width)])
 
 
 def _place(template: np.ndarray, rng: np.random.Generator, size: float) -> np.ndarray:
@@ -218,9 +239,16 @@ def draw_object(rng: np.random.Generator, params: RandomScenarioParams) -> tuple
     if kind == "convex":
         corners = int(rng.integers(params.convex_corners[0], params.convex_corners[1] + 1))
         template = _convex_template(rng, corners)
+    elif kind == "bar":
+        template = _bar_template(rng)
     else:
         template = _concave_template(rng, kind)
-    low = params.object_size[0] if kind == "convex" else max(params.object_size[0], params.concave_min_size)
+    if kind == "bar":  # long enough that the bar is at least 0.13 m wide
+        low = max(params.object_size[0], min(params.bar_min_size, params.object_size[1]))
+    elif kind in CONVEX_KINDS:
+        low = params.object_size[0]
+    else:
+        low = max(params.object_size[0], params.concave_min_size)
     size = float(rng.uniform(low, params.object_size[1]))
     return kind, _place(template, rng, size), size
 

@@ -123,9 +123,17 @@ of a square, while the observation sees the outline at only 16 points, so finer 
 cost and no information."""
 
 RANDOM_KINDS = ("convex", "L", "T", "U", "notched")
-"""Object shape families drawn by ``envs.transport.generator.random_scenario``."""
-SCENARIO_KINDS = ("convex", "concave") + RANDOM_KINDS[1:]
-"""Values of ``Scenario.kind``: the random families plus "concave" (any other concave shape)."""
+"""Object shape families drawn by ``envs.transport.generator.random_scenario`` by default (the
+``random`` family)."""
+WIDE_KINDS = ("bar", "cross", "star")
+"""Further shape families the generator can draw (the ``random_wide`` family, issue 15): slender
+bars (aspect 4-6, convex), plus-shaped crosses and five- or six-point stars (concave)."""
+GENERATOR_KINDS = RANDOM_KINDS + WIDE_KINDS
+"""Every shape family ``random_scenario`` can draw (``RandomScenarioParams.kinds``)."""
+CONVEX_KINDS = ("convex", "bar")
+"""The families whose outlines are convex."""
+SCENARIO_KINDS = ("convex", "concave") + GENERATOR_KINDS[1:]
+"""Values of ``Scenario.kind``: the generator's families plus "concave" (any other concave shape)."""
 
 _GEOMETRY_TOL = 1e-9
 """Slack for containment and overlap tests [m]: touching is fine, overlap is not."""
@@ -200,8 +208,9 @@ class Scenario:
     goal_tolerance: float
     """Success radius [m]."""
     kind: str = "convex"
-    """Object shape family, one of ``SCENARIO_KINDS``: the random generator's draw ("convex",
-    "L", "T", "U", "notched"), or "convex"/"concave" from the geometry for a loaded scenario."""
+    """Object shape family, one of ``SCENARIO_KINDS``: the random generator's draw
+    (``GENERATOR_KINDS``: "convex", "L", "T", "U", "notched", "bar", "cross", "star"), or
+    "convex"/"concave" from the geometry for a loaded scenario."""
     corridor: tuple[tuple[float, float], ...] = ()
     """The object centroid's obstacle-free route from start to goal [m] (2 or 3 points for a
     random scenario, the middle one the bend); empty when the scenario gives none."""
@@ -496,7 +505,7 @@ def _parse_kind(value: Any, vertices) -> str:
     kind = value if value is not None else ("convex" if convex else "concave")
     if kind not in SCENARIO_KINDS:
         raise ValueError(f"kind must be one of {SCENARIO_KINDS}, got {kind!r}")
-    if (kind == "convex") != convex:
+    if (kind in CONVEX_KINDS) != convex:
         raise ValueError(f"kind {kind!r} contradicts object.vertices, which is "
                          f"{'convex' if convex else 'concave'}")
     return kind
@@ -607,6 +616,6 @@ def _fmt(bounds) -> str:
     return "(" + ", ".join(f"{b:.4g}" for b in bounds) + ")"
 
 
-FAMILY_NAMES = ("random", "push", "push_turn", "approach")
+FAMILY_NAMES = ("random", "push", "push_turn", "approach", "random_wide")
 """Built-in names that draw a new scenario on every reset (``envs.transport.families``)."""
 BUILTIN_NAMES = ("paper_convex", "paper_concave", *FAMILY_NAMES)
