@@ -3,8 +3,9 @@
 The cheap deterministic rows are re-run through ``experiments.evaluate.evaluate`` (the API behind
 ``python -m experiments.evaluate``, with the command each file records) and compared field by
 field with the committed JSONs: the expert on the paper runs (torque and velocity mode), the
-expert on the first random scenarios, and the random policy on paper_convex seeds 0-9 and on the
-first random scenarios. Every number compared is a simulation result, exact to the last bit
+expert on the first random scenarios, on the first of the wider generator's (``random_wide``)
+and of the never-developed-on seeds 1000-1099, and the random policy on paper_convex seeds 0-9
+and on the first random scenarios. Every number compared is a simulation result, exact to the last bit
 (episode lengths, times [s], distances [m], tracking errors [m], collision and re-plan counts);
 only ``mean_control_ms`` (wall clock) is left out. A change to the physics, the scenarios, the
 planner, the expert or the random policy's draws fails here; a change that is meant to alter
@@ -50,8 +51,8 @@ def _assert_same_episodes(fresh: list[dict], committed: list[dict], what: str) -
         assert not diffs, f"{what}, episode {i} (seed {old.get('seed')}): committed -> now {diffs}"
 
 
-def _run(policy: str, scenario: str, episodes: int, action_mode: str = "torque") -> dict:
-    return evaluate(policy, scenario, episodes, 0, action_mode=action_mode, progress=False)
+def _run(policy: str, scenario: str, episodes: int, action_mode: str = "torque", seed: int = 0) -> dict:
+    return evaluate(policy, scenario, episodes, seed, action_mode=action_mode, progress=False)
 
 
 @pytest.mark.slow
@@ -82,6 +83,18 @@ def test_the_expert_on_the_first_random_scenarios_reproduces():
                           "expert_random_torque_seed0.json")
     _assert_same_episodes(fresh, _committed("full_fixed/evals/expert-random.json")["per_episode"],
                           "full_fixed expert-random")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("scenario,seed", [("random_wide", 0), ("random", 1000)])
+def test_the_expert_off_its_development_seeds_reproduces(scenario, seed):
+    """The first 2 episodes of docs/results/expert_random_wide_torque_seed0.json (the wider
+    generator) and of expert_random_torque_seed1000.json (the seeds first run after round 5)."""
+    name = f"expert_{scenario}_torque_seed{seed}.json"
+    committed = _committed(name)
+    assert (committed["scenario"], committed["seed"]) == (scenario, seed)
+    fresh = _run("expert", scenario, 2, seed=seed)["per_episode"]
+    _assert_same_episodes(fresh, committed["per_episode"], name)
 
 
 @pytest.mark.slow
