@@ -238,8 +238,8 @@ class ExpertPolicy:
         """(3, 2) known load rows (force along the heading [N], yaw moment [N m]) for the
         ISMC in the transport phase: ``load_feedforward`` x object_friction x object_mass x g
         in equal shares per follower, given to each follower that touches the object and whose
-        reference moves forward (a follower alone gets only its share: the whole load on one
-        side turned the object in a hard-suite run); None in other phases, without such a
+        reference moves forward (a follower alone gets only its share, so that it never pushes
+        the whole load on one side of the object); None in other phases, without such a
         follower, or with ``load_feedforward`` 0."""
         if self.phase != "transport" or rows is None or self.params.load_feedforward == 0:
             return None
@@ -248,7 +248,7 @@ class ExpertPolicy:
             return None
         force = self.params.load_feedforward * snap.object_friction * snap.object_mass * GRAVITY
         load = np.zeros((3, 2))
-        load[pushing, 0] = force / len(self._followers)  # a lone pusher's half cannot turn the object
+        load[pushing, 0] = force / len(self._followers)  # a lone pusher gets its half, not the whole
         return load
 
     def control(self, snap: Snapshot, rows: np.ndarray | None) -> np.ndarray:

@@ -244,13 +244,17 @@ def make_plan(snap: Snapshot, params: StrategyParams = DEFAULT_STRATEGY, failure
     # Candidates of the paper's construction on the object, then (for a concave object) on its
     # convex hull: followers that bridge a concavity push on the corners beside it.
     f = p.formation
+
+    def feasible(outline: np.ndarray, corners: bool = False) -> list[Formation]:
+        return ranked_formations(outline, R, direction, obstacles=obstacles, arena=snap.arena, k=f.k, delta=f.delta,
+                                 min_push=f.min_push, obstacle_margin=f.obstacle_margin, k_min=f.k_min,
+                                 corners=corners)
+
     ranked, last = [], None
     hull = np.asarray(shapely.Polygon(vertices).convex_hull.exterior.coords[:-1])
     for outline in (vertices, hull) if len(hull) < len(vertices) else (vertices,):
         try:
-            found = ranked_formations(outline, R, direction, obstacles=obstacles, arena=snap.arena, k=f.k,
-                                      delta=f.delta, min_push=f.min_push, obstacle_margin=f.obstacle_margin,
-                                      k_min=f.k_min)
+            found = feasible(outline)
         except NoFormationError as err:
             last = err
             continue
@@ -261,9 +265,7 @@ def make_plan(snap: Snapshot, params: StrategyParams = DEFAULT_STRATEGY, failure
         # An object too small for the paper's formations (a square narrower than two robots):
         # the followers cradle one of its corners instead.
         try:
-            ranked = ranked_formations(vertices, R, direction, obstacles=obstacles, arena=snap.arena, k=f.k,
-                                       delta=f.delta, min_push=f.min_push, obstacle_margin=f.obstacle_margin,
-                                       k_min=f.k_min, corners=True)
+            ranked = feasible(vertices, corners=True)
         except NoFormationError:
             raise last if last is not None else PlanningError("no formation survived closing in on the object") from None
     ranked.sort(key=lambda g: formation_cost(g, direction, snap, p, failures))

@@ -194,7 +194,7 @@ def draw_scenario(name: str, rng: np.random.Generator, *, robot_radius: float, p
     params = DEFAULT_PARAMS[name] if params is None else params
     if not isinstance(params, PARAMS_TYPES[name]):
         raise TypeError(f"family {name!r} takes {PARAMS_TYPES[name].__name__} params, got {type(params).__name__}")
-    if name in ("random", "approach", "random_wide"):
+    if PARAMS_TYPES[name] is RandomScenarioParams:  # random, approach, random_wide
         drawn = random_scenario(rng, robot_radius=robot_radius, params=params)
         return drawn if name == "random" else dataclasses.replace(drawn, name=name)
     return push_scenario(rng, robot_radius=robot_radius, params=params, name=name)
