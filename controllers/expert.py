@@ -54,6 +54,7 @@ if TYPE_CHECKING:
 from .dynamic import AdaptiveISMC
 from .kinematic import kinematic_smc
 from .planning import NoFormationError, NoPathError
+from .planning.geometry import obstacle_distance, obstacle_shape
 from .planning.strategy import DEFAULT_STRATEGY, Plan, PlanningError, StrategyParams, make_plan
 from .presets import ControllerPreset, get_preset
 
@@ -104,6 +105,9 @@ class ExpertParams:
     can take a second when every candidate fails; a hopeless state is not re-planned every 2 s)."""
     backoff_speed: float = 0.5
     """Back-off speed as a fraction of v_max [-]."""
+    backoff_clearance: float = 0.05
+    """A backing robot stops where its centre, this much further along its way [m], would come
+    within R of a wall or an obstacle (it backs away from the object, not into them)."""
     load_feedforward: float = 1.0
     """Torque mode, transport phase: the fraction [-] of the object's nominal Coulomb load
     (``object_friction`` x ``object_mass`` x g from the snapshot [N]) that the followers in
@@ -126,7 +130,7 @@ class ExpertParams:
             raise ValueError(f"ExpertParams.strategy must be StrategyParams, got {self.strategy!r}")
         for name in ("settle_time", "arrival_tolerance", "approach_timeout", "contact_timeout", "stuck_distance",
                      "drift_distance", "drift_angle", "seek_rate", "seek_max", "overtime", "backoff_time", "backoff_max",
-                     "backoff_speed"):
+                     "backoff_speed", "backoff_clearance"):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise ValueError(f"ExpertParams.{name} must be finite and > 0, got {value!r}")
@@ -223,15 +227,23 @@ class ExpertPolicy:
     def backoff_command(self, snap: Snapshot) -> tuple[np.ndarray, np.ndarray]:
         """(v [m/s], omega [rad/s]) per robot while backing off: robots within 2R of the object
         drive straight away from its nearest point (forward or in reverse, whichever their
-        heading allows) at ``backoff_speed`` x v_max; the others stand still."""
+        heading allows) at ``backoff_speed`` x v_max, unless ``backoff_clearance`` further along
+        that way their disc would touch a wall or an obstacle; the others stand still."""
         rp = snap.robot_params
-        centres = shapely.points(snap.robot_poses[:, :2])
+        positions, headings = snap.robot_poses[:, :2], snap.robot_poses[:, 2]
+        centres = shapely.points(positions)
         body = shapely.Polygon(snap.object_vertices)
         nearest = shapely.get_coordinates(shapely.shortest_line(centres, body))[1::2]
-        away = snap.robot_poses[:, :2] - nearest  # from the object's nearest point
-        facing = np.cos(snap.robot_poses[:, 2]) * away[:, 0] + np.sin(snap.robot_poses[:, 2]) * away[:, 1]
-        near = shapely.distance(body, centres) < 2 * rp.radius
-        v = np.where(near, np.where(facing >= 0, 1.0, -1.0) * self.params.backoff_speed * rp.v_max, 0.0)
+        away = positions - nearest  # from the object's nearest point
+        facing = np.cos(headings) * away[:, 0] + np.sin(headings) * away[:, 1]
+        sign = np.where(facing >= 0, 1.0, -1.0)
+        ahead = positions + (sign * self.params.backoff_clearance)[:, None] * np.column_stack([np.cos(headings),
+                                                                                               np.sin(headings)])
+        room = np.min(np.column_stack([ahead, np.asarray(snap.arena) - ahead]), axis=1)
+        for ob in snap.obstacles:
+            room = np.minimum(room, obstacle_distance(obstacle_shape(ob), ahead))
+        near = (shapely.distance(body, centres) < 2 * rp.radius) & (room > rp.radius)
+        v = np.where(near, sign * self.params.backoff_speed * rp.v_max, 0.0)
         return v, np.zeros(3)
 
     def push_load(self, snap: Snapshot, rows: np.ndarray | None) -> np.ndarray | None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import subprocess
 import sys
 
@@ -12,6 +13,7 @@ from controllers.expert import ExpertParams, ExpertPolicy
 from controllers.planning.strategy import StrategyParams
 from envs import transport_v1
 from envs.transport.params import PAPER_ROBOT, RobotParams
+from envs.transport.scenario import CircleObstacle
 
 FAST_ROBOT = RobotParams(v_max=2 * PAPER_ROBOT.v_max, omega_max=2 * PAPER_ROBOT.omega_max)
 """The paper's robot with both speed limits doubled (0.16 m/s, 1.24 rad/s)."""
@@ -204,3 +206,34 @@ def test_the_reference_hold_waits_for_a_robot_that_does_not_move(hold):
         assert hold < max(errors) <= hold + PAPER_ROBOT.v_max * 0.1 + 1e-9
     with pytest.raises(ValueError, match="ExpertParams.reference_hold must be None or finite and > 0"):
         ExpertParams(reference_hold=0.0)
+
+
+def test_backing_off_stops_short_of_walls_and_obstacles():
+    """A back-off drives the robots next to the object straight away from it, unless that way
+    runs into a wall or an obstacle (round 5 drove a leader into the wall on velocity-mode
+    seed 291): the robot stops where, ``backoff_clearance`` further on, its disc would touch."""
+    env = transport_v1.parallel_env(scenario="paper_convex")
+    env.reset(seed=0)
+    policy = ExpertPolicy(env)
+    R, v_back = PAPER_ROBOT.radius, policy.params.backoff_speed * PAPER_ROBOT.v_max
+    square = ((5.2, 3.0), (5.6, 3.0), (5.6, 3.4), (5.2, 3.4))
+    snap = env.unwrapped.snapshot()
+
+    def command(poses, obstacles=()):
+        return policy.backoff_command(dataclasses.replace(snap, robot_poses=np.asarray(poses, dtype=float),
+                                                          object_vertices=square, obstacles=tuple(obstacles),
+                                                          arena=(6.0, 6.0)))[0]
+
+    # robot 0 right of the object facing the right wall, robot 1 left of it facing the object
+    # (so it reverses away), robot 2 far off (stands still)
+    v = command([[5.77, 3.2, 0.0], [5.05, 3.2, 0.0], [2.0, 2.0, 0.0]])
+    assert v == pytest.approx([v_back, -v_back, 0.0])
+    # 0.18 m from the wall: 5 cm further its disc would be 0.13 m from it, so robot 0 stops
+    v = command([[5.82, 3.2, 0.0], [5.05, 3.2, 0.0], [2.0, 2.0, 0.0]])
+    assert v == pytest.approx([0.0, -v_back, 0.0])
+    # an obstacle behind robot 1 stops it too
+    disc = CircleObstacle((4.82, 3.2), 0.04)  # 4 cm from robot 1's disc now, -1 cm after 5 cm more
+    v = command([[5.77, 3.2, 0.0], [5.05, 3.2, 0.0], [2.0, 2.0, 0.0]], [disc])
+    assert v == pytest.approx([v_back, 0.0, 0.0])
+    with pytest.raises(ValueError, match="backoff_clearance"):
+        ExpertParams(backoff_clearance=0.0)

@@ -58,3 +58,16 @@ def test_the_expert_solves_the_cases_round_4_could_not_plan(name):
     run = rollout(env, policy, seed=0)
     assert run.success and env.unwrapped.snapshot().collisions == 0
     assert not any("planning failed" in why for _, why in policy.replan_reasons)
+
+
+@pytest.mark.slow
+def test_the_expert_takes_the_hexagon_through_a_gap_too_tight_for_its_footprint_circle():
+    """hexagon_clutter: no path of the footprint's circle passes between the obstacles, so round 5's
+    first expert turned the hexagon in re-orienting stages and ran out of time after a drift. The
+    transport planned with the footprint's half-width and checked with the turning footprint
+    (TransportParams.corridor, docs/method.md section 4f) takes it through, without a collision."""
+    env = transport_v1.parallel_env(scenario=str(ROOT / "experiments" / "scenarios" / "hard" / "hexagon_clutter.yaml"))
+    policy = ExpertPolicy(env)
+    run = rollout(env, policy, seed=0)
+    assert run.success and env.unwrapped.snapshot().collisions == 0
+    assert policy.plans[0].final  # the first plan goes for the goal, not a re-orienting stage

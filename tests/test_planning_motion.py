@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+import functools
 import math
 from pathlib import Path
 
@@ -14,7 +16,7 @@ import yaml
 from controllers.planning import NoPathError, assign_robots, plan_approach, plan_transport, proper_points
 from controllers.planning.approach import DEFAULT_APPROACH, approach_space, unicycle_reference
 from controllers.planning.theta_star import search
-from controllers.planning.transport import DEFAULT_TRANSPORT
+from controllers.planning.transport import DEFAULT_TRANSPORT, _footprint_clear
 from envs.transport.params import PAPER_ROBOT
 from envs.transport.scenario import CircleObstacle, PolygonObstacle
 
@@ -286,3 +288,66 @@ def test_a_goal_nearer_a_wall_than_the_footprint_circle_ends_with_a_straight_fin
         type(DEFAULT_TRANSPORT)(final_legs=())
     with pytest.raises(ValueError, match="final_directions"):
         type(DEFAULT_TRANSPORT)(final_directions=0)
+
+
+def test_a_passage_narrower_than_the_footprint_circle_is_planned_with_the_footprint_itself():
+    # A 0.6 m x 0.5 m box pushed up (+y) to a goal beyond a wall with a 1.2 m gap: the footprint
+    # (followers 0.6 m apart on its bottom edge, the leader ahead) is 0.9 m wide across its
+    # heading, but its circumradius is 0.8 m, so no path of that circle goes through the gap.
+    # With ``corridor`` the centroid is planned with the half-width and the footprint itself,
+    # turning with the path, is checked; an independent dense check confirms it stays clear.
+    V = np.array([[1.7, 1.35], [2.3, 1.35], [2.3, 1.85], [1.7, 1.85]])
+    c0 = np.asarray(shapely.Polygon(V).centroid.coords[0])
+    arena, goal = (6.0, 6.0), np.array([4.0, 4.8])
+    walls = [PolygonObstacle(((0.0, 3.0), (1.4, 3.0), (1.4, 3.3), (0.0, 3.3))),
+             PolygonObstacle(((2.6, 3.0), (6.0, 3.0), (6.0, 3.3), (2.6, 3.3)))]
+    f = proper_points(V, R, (0.0, 1.0), arena=arena)
+    assert np.allclose(f.direction, (0.0, 1.0))
+    rho = max(float(np.max(np.hypot(*(V - c0).T))), float(np.max(np.hypot(*(f.points - c0).T))) + R)
+    assert 2 * (rho + DEFAULT_TRANSPORT.clearance_margin) > 1.2  # the circle does not fit the gap
+    with pytest.raises(NoPathError, match="circumradius"):
+        plan_transport(f.points, V, goal, walls, arena, R, V_MAX, W_MAX, lead_in=f.direction,
+                       params=dataclasses.replace(DEFAULT_TRANSPORT, corridor=False))
+    ref = plan_transport(f.points, V, goal, walls, arena, R, V_MAX, W_MAX, lead_in=f.direction)
+    times, rows = check_transport_rates(ref, goal)
+    crossing = [k for k in range(len(times)) if 3.0 <= ref.object_pose(float(times[k]))[1] <= 3.3]
+    assert crossing  # it went through the gap
+    poly, walls_geom = shapely.Polygon(V), shapely.union_all([shapely.Polygon(w.vertices) for w in walls])
+    box = shapely.box(0, 0, *arena)
+    for k in range(0, len(times), 5):
+        pose = ref.object_pose(float(times[k]))
+        moved = shapely.affinity.translate(shapely.affinity.rotate(poly, pose[2], origin=tuple(c0), use_radians=True),
+                                           *(pose[:2] - c0))
+        assert box.contains(moved) and moved.distance(walls_geom) > 0.02
+        assert all(shapely.Point(p).distance(walls_geom) > R + 0.02 for p in rows[k, :, :2])
+        assert np.all(rows[k, :, :2] >= R) and np.all(rows[k, :, :2] <= np.array(arena) - R)
+    # A gap narrower than the footprint's width (0.9 m + margins) has no path either way.
+    narrow = [PolygonObstacle(((0.0, 3.0), (1.55, 3.0), (1.55, 3.3), (0.0, 3.3))),
+              PolygonObstacle(((2.45, 3.0), (6.0, 3.0), (6.0, 3.3), (2.45, 3.3)))]
+    with pytest.raises(NoPathError, match="half-width"):
+        plan_transport(f.points, V, goal, narrow, arena, R, V_MAX, W_MAX, lead_in=f.direction)
+
+
+def test_the_footprint_check_follows_the_footprint_as_it_turns():
+    # The footprint's check sees every robot disc and the object at each pose of the path: a
+    # disc obstacle that only the leader reaches, half-way through an in-place turn, is caught,
+    # and the same turn stopped short of it is clear.
+    V = np.array([[1.7, 1.35], [2.3, 1.35], [2.3, 1.85], [1.7, 1.85]])
+    c0 = np.asarray(shapely.Polygon(V).centroid.coords[0])
+    f = proper_points(V, R, (0.0, 1.0))
+    leader = f.points[0] - c0
+    rot45 = np.array([[math.cos(math.pi / 4), -math.sin(math.pi / 4)], [math.sin(math.pi / 4), math.cos(math.pi / 4)]])
+    at_45 = c0 + rot45 @ leader * (1.0 + 0.1 / np.hypot(*leader))  # 0.1 m beyond the turned leader's centre
+    disc = CircleObstacle((float(at_45[0]), float(at_45[1])), 0.05)
+    turn = np.column_stack([np.full(200, c0[0]), np.full(200, c0[1]), np.linspace(0.0, math.pi / 2, 200)])
+    clear = functools.partial(_footprint_clear, V, f.points, R, c0, obstacles=[disc], arena=(6.0, 6.0), margin=0.03,
+                              step=0.01)
+    assert not clear(turn)
+    assert clear(turn[turn[:, 2] < math.pi / 4 - math.radians(30)])  # the leader stops 0.23 m or more short of it
+    assert clear(turn[[0, -1]])  # only the poses given are checked: the caller passes the whole path's
+    # and the walls: 0.5 m from the left wall the footprint fits, but turned by 90 degrees the
+    # leader's disc would reach 0.08 m from it
+    shift = np.array([c0[0] - 0.5, 0.0])
+    at_wall = functools.partial(_footprint_clear, V - shift, f.points - shift, R, c0 - shift, obstacles=[],
+                                arena=(6.0, 6.0), margin=0.03, step=0.01)
+    assert at_wall(turn[:1] - [*shift, 0.0]) and not at_wall(turn - [*shift, 0.0])

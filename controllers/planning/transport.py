@@ -11,7 +11,12 @@ centroid c; its path is
 3. when the goal itself lies within that circumradius of an obstacle or a wall (so 2 cannot
    reach it), such a path to a staging point and a straight final leg to the goal that the
    footprint, rotated as the formation arrives, sweeps clear of (checked exactly as in 1;
-   ``TransportParams.final_legs``, ``final_directions``; docs/method.md section 4e).
+   ``TransportParams.final_legs``, ``final_directions``; docs/method.md section 4e);
+4. when 2 and 3 find nothing (a passage or a goal too tight for the circle), the same with
+   obstacles and walls inflated only by the footprint's half-width across its first heading,
+   each candidate path accepted only if the footprint itself, turning with the path, clears
+   everything by ``clearance_margin`` at poses at most ``footprint_step`` apart
+   (``TransportParams.corridor``; docs/method.md section 4f).
 
 Corners (design choice, docs/planning.md): smoothed, never stop-and-re-form. Each corner of
 turn angle theta becomes a symmetric "smootherstep" turn: heading psi(sigma) = psi_0 + theta
@@ -78,9 +83,18 @@ class TransportParams:
     final_directions: int = 24
     """Directions tried for that final leg, evenly spaced, nearest the object's direction to
     the goal first."""
+    corridor: bool = True
+    """When no path of the footprint's circle (nor a final leg) reaches the goal, plan again with
+    obstacles and walls inflated only by the footprint's half-width across its first heading,
+    and accept a path only if the footprint itself, turning with the path, clears everything by
+    ``clearance_margin`` at every pose (checked exactly at poses ``footprint_step`` apart):
+    passages narrower than the circle but wide enough for the rigid body moving along them."""
+    footprint_step: float = 0.01
+    """Largest motion [m] of any footprint point between two poses of that check (the clearance
+    between them is within half of it of the poses')."""
 
     def __post_init__(self) -> None:
-        for name in ("cruise_fraction", "omega_fraction", "accel", "ds"):
+        for name in ("cruise_fraction", "omega_fraction", "accel", "ds", "footprint_step"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise ValueError(f"TransportParams.{name} must be > 0, got {value!r}")
@@ -170,6 +184,43 @@ def _straight_clear(pieces: list[shapely.Geometry], shift: np.ndarray, obstacles
             if swept.distance(shapely.Point(*ob.center)) < ob.radius + margin:
                 return False
         elif swept.distance(ob) < margin:
+            return False
+    return True
+
+
+def _footprint_clear(V: np.ndarray, pts: np.ndarray, R: float, c0: np.ndarray, poses: np.ndarray,
+                     obstacles: Sequence, arena: tuple[float, float], margin: float, step: float) -> bool:
+    """Whether the footprint (the object ``V`` and the robot discs at ``pts``, radius ``R``, as
+    they stand with the centroid at ``c0``) clears every obstacle and wall by ``margin`` [m] at
+    each of the centroid poses ``poses`` (N, 3) ``(x, y, rotation since the start)``, taken so
+    that no footprint point moves more than ``step`` [m] between two checked poses."""
+    rel_v, rel_p = V - c0, pts - c0
+    reach = float(max(np.max(np.hypot(*rel_v.T)), np.max(np.hypot(*rel_p.T)) + R))
+    motion = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(poses[:, :2], axis=0).T)
+                                              + reach * np.abs(np.diff(poses[:, 2])))])
+    keep = np.unique(np.concatenate([np.searchsorted(motion, np.arange(0.0, motion[-1], step)), [len(poses) - 1]]))
+    x, y, phi = poses[keep, 0][:, None], poses[keep, 1][:, None], poses[keep, 2][:, None]
+    c, s = np.cos(phi), np.sin(phi)
+
+    def place(rel: np.ndarray) -> np.ndarray:  # (K, n, 2) world coordinates
+        return np.stack([x + c * rel[:, 0] - s * rel[:, 1], y + s * rel[:, 0] + c * rel[:, 1]], axis=2)
+
+    verts, discs = place(rel_v), place(rel_p)
+    width, height = arena
+    if (np.min(verts) < margin or np.max(verts[..., 0]) > width - margin or np.max(verts[..., 1]) > height - margin
+            or np.min(discs) < R + margin or np.max(discs[..., 0]) > width - R - margin
+            or np.max(discs[..., 1]) > height - R - margin):
+        return False
+    bodies = shapely.polygons(verts)
+    centres = shapely.points(discs.reshape(-1, 2))
+    for ob in obstacles:
+        ob = obstacle_shape(ob)
+        if isinstance(ob, CircleObstacle):
+            target, pad = shapely.Point(*ob.center), ob.radius
+        else:
+            target, pad = ob, 0.0
+        if (np.min(shapely.distance(bodies, target)) < pad + margin
+                or np.min(shapely.distance(centres, target)) < pad + R + margin):
             return False
     return True
 
@@ -381,79 +432,114 @@ def plan_transport(formation_points: np.ndarray, object_vertices: Sequence[Seque
         rows[0, :, :2] = pts
         return TransportReference(np.zeros(1), rows, np.array([[c0[0], c0[1], 0.0]]), np.array([c0, goal]))
     lead = None if lead_in is None else np.asarray(lead_in, dtype=float) / float(np.hypot(*lead_in))
-    spaces: list[FreeSpace] = []
 
-    def free() -> FreeSpace:  # built on first use: a straight push needs none
-        if not spaces:
-            spaces.append(FreeSpace([(ob, rho + margin) for ob in obstacles], arena, rho + margin, resolution))
-        return spaces[0]
+    def attempt(inflation: float, exact: bool) -> TransportReference:
+        """Plan with obstacles and walls inflated by ``inflation`` [m] (+ margin); ``exact``: the
+        inflation does not cover every orientation, so the footprint is checked along the path."""
+        spaces: list[FreeSpace] = []
+        what = (f"the footprint's half-width {inflation:.2f} m across its heading" if exact
+                else f"circumradius {inflation:.2f} m about the object's centroid")
 
-    def route(target: np.ndarray, straight: bool) -> np.ndarray:
-        """The centroid's polyline to ``target``; ``straight``: the footprint sweeps clear."""
-        to_target = target - c0
-        off_axis = lead is not None and angle_between(lead, to_target) > params.lead_in_tolerance
-        if lead is not None and (off_axis or not straight):
-            return _lead_in_path(c0, lead, target, free(), _lateral_extent(pts, c0, np.array([c0, c0 + lead])), params)
-        if straight:
-            return np.array([c0, target])
+        def free() -> FreeSpace:  # built on first use: a straight push needs none
+            if not spaces:
+                spaces.append(FreeSpace([(ob, inflation + margin) for ob in obstacles], arena, inflation + margin,
+                                        resolution))
+            return spaces[0]
+
+        def route(target: np.ndarray, straight: bool) -> np.ndarray:
+            """The centroid's polyline to ``target``; ``straight``: the footprint sweeps clear."""
+            to_target = target - c0
+            off_axis = lead is not None and angle_between(lead, to_target) > params.lead_in_tolerance
+            try:
+                if lead is not None and (off_axis or not straight):
+                    return _lead_in_path(c0, lead, target, free(), _lateral_extent(pts, c0, np.array([c0, c0 + lead])),
+                                         params)
+                if straight:
+                    return np.array([c0, target])
+                # The bare (Lazy) Theta* path: few corners, each half a cell or more off the inflated
+                # obstacles; the rubber-banded one wraps round corners in many short segments that
+                # leave no room for the formation's turns.
+                path = shortcut(free(), search(free(), c0, target, refine=False).path)
+                return merge_corners(path, free(), _lateral_extent(pts, c0, path), params)
+            except NoPathError as err:
+                raise NoPathError(f"no path for the formation's footprint ({what}): {err}") from None
+
+        def timed(path: np.ndarray, final_leg: float = 0.0) -> TransportReference:
+            return _time_scale(path, pts, c0, None if exact else rho, obstacles, arena, v_max, omega_max, params,
+                               final_leg=final_leg, footprint=(V, R) if exact else None)
+
         try:
-            # The bare (Lazy) Theta* path: few corners, each half a cell or more off the inflated
-            # obstacles; the rubber-banded one wraps round corners in many short segments that
-            # leave no room for the formation's turns.
-            path = shortcut(free(), search(free(), c0, target, refine=False).path)
-            return merge_corners(path, free(), _lateral_extent(pts, c0, path), params)
+            return timed(route(goal, _straight_clear(pieces, to_goal, obstacles, arena, margin)))
         except NoPathError as err:
-            raise NoPathError(f"no path for the formation's footprint (circumradius {rho:.2f} m about the "
-                              f"object's centroid): {err}") from None
+            if free().point_clear(goal):
+                raise
+            first = err
+        # The goal is within the inflation of an obstacle or a wall: end with a straight final leg
+        # that the footprint itself (rotated as the formation arrives) sweeps clear of.
+        ahead = math.atan2(to_goal[1], to_goal[0])
+        offsets = sorted((2 * math.pi * j / params.final_directions for j in range(params.final_directions)),
+                         key=lambda o: abs(wrap_angle(o)))
+        for offset in offsets:
+            heading = ahead + offset
+            e = np.array([math.cos(heading), math.sin(heading)])
+            for leg in params.final_legs:
+                staging = goal - leg * e
+                if not free().point_clear(staging):
+                    continue
+                try:
+                    path = np.vstack([route(staging, _straight_clear(pieces, staging - c0, obstacles, arena, margin)), goal])
+                except NoPathError:
+                    continue
+                psi0 = math.atan2(path[1, 1] - path[0, 1], path[1, 0] - path[0, 0])
+                turned = [shapely.affinity.translate(shapely.affinity.rotate(q, heading - psi0, origin=tuple(c0),
+                                                                             use_radians=True), *(staging - c0))
+                          for q in pieces]
+                if not _straight_clear(turned, goal - staging, obstacles, arena, margin):
+                    break  # a longer leg along this direction sweeps a superset: try the next direction
+                try:
+                    return timed(merge_corners(path, free(), _lateral_extent(pts, c0, path), params) if len(path) > 3
+                                 else path, final_leg=leg)
+                except NoPathError:
+                    continue
+        raise NoPathError(f"{first}; and no straight final leg to the goal ({params.final_directions} directions, "
+                          f"legs of {min(params.final_legs)}-{max(params.final_legs)} m) sweeps the footprint clear")
 
     try:
-        return _time_scale(route(goal, _straight_clear(pieces, to_goal, obstacles, arena, margin)), pts, c0, rho,
-                           obstacles, arena, v_max, omega_max, params)
+        return attempt(rho, exact=False)
     except NoPathError as err:
-        if free().point_clear(goal):
+        heading = lead if lead is not None else to_goal / float(np.hypot(*to_goal))
+        half_width = max(float(np.max(np.abs(_body_offsets(V, c0, math.atan2(heading[1], heading[0]))[1]))),
+                         float(np.max(np.abs(_body_offsets(pts, c0, math.atan2(heading[1], heading[0]))[1]))) + R)
+        if not params.corridor or half_width >= rho - resolution:
             raise
-        first = err
-    # The goal is within the circumradius of an obstacle or a wall: end with a straight final leg
-    # that the footprint itself (rotated as the formation arrives) sweeps clear of.
-    ahead = math.atan2(to_goal[1], to_goal[0])
-    offsets = sorted((2 * math.pi * j / params.final_directions for j in range(params.final_directions)),
-                     key=lambda o: abs(wrap_angle(o)))
-    for offset in offsets:
-        heading = ahead + offset
-        e = np.array([math.cos(heading), math.sin(heading)])
-        for leg in params.final_legs:
-            staging = goal - leg * e
-            if not free().point_clear(staging):
-                continue
-            try:
-                path = np.vstack([route(staging, _straight_clear(pieces, staging - c0, obstacles, arena, margin)), goal])
-            except NoPathError:
-                continue
-            psi0 = math.atan2(path[1, 1] - path[0, 1], path[1, 0] - path[0, 0])
-            turned = [shapely.affinity.translate(shapely.affinity.rotate(q, heading - psi0, origin=tuple(c0), use_radians=True),
-                                                 *(staging - c0)) for q in pieces]
-            if not _straight_clear(turned, goal - staging, obstacles, arena, margin):
-                break  # a longer leg along this direction sweeps a superset: try the next direction
-            try:
-                return _time_scale(merge_corners(path, free(), _lateral_extent(pts, c0, path), params) if len(path) > 3
-                                   else path, pts, c0, rho, obstacles, arena, v_max, omega_max, params, final_leg=leg)
-            except NoPathError:
-                continue
-    raise NoPathError(f"{first}; and no straight final leg to the goal ({params.final_directions} directions, legs "
-                      f"of {min(params.final_legs)}-{max(params.final_legs)} m) sweeps the footprint clear")
+        circle = err
+    # A passage narrower than the circle: plan with the half-width, check the footprint itself.
+    try:
+        return attempt(half_width, exact=True)
+    except NoPathError as err:
+        raise NoPathError(f"{circle}; and with {err}") from None
 
 
-def _time_scale(path: np.ndarray, pts: np.ndarray, c0: np.ndarray, rho: float, obstacles: Sequence[PlannerObstacle],
-                arena: tuple[float, float], v_max: float, omega_max: float, params: TransportParams,
-                final_leg: float = 0.0) -> TransportReference:
+def _time_scale(path: np.ndarray, pts: np.ndarray, c0: np.ndarray, rho: float | None,
+                obstacles: Sequence[PlannerObstacle], arena: tuple[float, float], v_max: float, omega_max: float,
+                params: TransportParams, final_leg: float = 0.0,
+                footprint: tuple[np.ndarray, float] | None = None) -> TransportReference:
     """The rigid formation's timed reference along the centroid's polyline ``path`` (module
     docstring: smoothed corners, speed caps, rest to rest). Smoothed corners must keep the
     centre ``rho`` [m] from obstacles and walls, except on the last ``final_leg`` [m] of the
-    path (a final leg that the caller has checked with the footprint itself)."""
+    path (a final leg that the caller has checked with the footprint itself). With
+    ``footprint`` = ``(object vertices, R)`` instead (``rho`` None): the footprint, turning with
+    the path, must clear everything by ``clearance_margin`` along the whole path."""
     psi0 = math.atan2(path[1, 1] - path[0, 1], path[1, 0] - path[0, 0])
     a, b = _body_offsets(pts, c0, psi0)
     s, x, y, psi, kappa = _centreline(path, float(np.max(np.abs(b))) if len(b) else 0.0, params)
-    if len(path) > 2:
+    if footprint is not None:
+        poses = np.column_stack([x, y, psi - psi0])
+        if not _footprint_clear(footprint[0], pts, footprint[1], c0, poses, obstacles, arena,
+                                params.clearance_margin, params.footprint_step):
+            raise NoPathError("the footprint, turning with the path, comes within the clearance margin of an "
+                              "obstacle or a wall")
+    elif len(path) > 2:
         centre = np.column_stack([x, y])[s <= s[-1] - final_leg]
         for ob in obstacles:
             if float(np.min(obstacle_distance(obstacle_shape(ob), centre))) < rho:
