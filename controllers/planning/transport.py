@@ -13,9 +13,10 @@ centroid c; its path is
    footprint, rotated as the formation arrives, sweeps clear of (checked exactly as in 1;
    ``TransportParams.final_legs``, ``final_directions``; docs/method.md section 4e);
 4. when 2 and 3 find nothing (a passage or a goal too tight for the circle), the same with
-   obstacles and walls inflated only by the footprint's half-width across its first heading,
-   each candidate path accepted only if the footprint itself, turning with the path, clears
-   everything by ``clearance_margin`` at poses at most ``footprint_step`` apart
+   obstacles and walls inflated only by the footprint's half-width across u (with a lead-in) or
+   the direction to the goal, each candidate path accepted only if the footprint itself,
+   turning with the path, clears everything by ``clearance_margin`` at poses at most
+   ``footprint_step`` apart
    (``TransportParams.corridor``; docs/method.md section 4f).
 
 Corners (design choice, docs/planning.md): smoothed, never stop-and-re-form. Each corner of
@@ -85,8 +86,8 @@ class TransportParams:
     the goal first."""
     corridor: bool = True
     """When no path of the footprint's circle (nor a final leg) reaches the goal, plan again with
-    obstacles and walls inflated only by the footprint's half-width across its first heading,
-    and accept a path only if the footprint itself, turning with the path, clears everything by
+    obstacles and walls inflated only by the footprint's half-width across u (with a lead-in)
+    or the direction to the goal, and accept a path only if the footprint itself, turning with the path, clears everything by
     ``clearance_margin`` at every pose (checked exactly at poses ``footprint_step`` apart):
     passages narrower than the circle but wide enough for the rigid body moving along them."""
     footprint_step: float = 0.01
