@@ -341,6 +341,13 @@ def test_shipped_configs_are_valid():
     assert ("ppo", "random") in trained and ("ppo_shared", "push") in trained and ("bc", "push_turn") not in trained
     assert len([u for u in tiers.units() if u.kind == "train"]) == 21 and tiers.training_seeds == (0, 1, 2)
     assert all(p.budget("push") >= 2_000_000 for p in tiers.policies if p.name in ("ppo", "bc_ppo"))
+    track = runner.load_config(REPO / "experiments" / "configs" / "tiers_track.yaml")
+    assert track.tasks == ("track",) and track.action_mode == "velocity" and track.training_seeds == (0, 1, 2)
+    assert [s.label for s in track.scenarios] == ["random"] and track.scenarios[0].seeds == tuple(range(20))
+    assert [p.label for p in track.policies] == ["expert", "zero", "bc", "bc_ppo"]
+    from baselines.train import load_hyperparams
+    hp = load_hyperparams("bc_ppo", "track", "central", track.policies[3].hyperparams)
+    assert hp["tracking"]["terminate_distance"] == 0.3 and hp["critic_warmup"] < track.policies[3].budget("random")
     full = runner.load_config(REPO / "experiments" / "configs" / "full.yaml")
     labels = {p.label: p for p in full.policies}
     assert set(labels) == {"expert", "random", "ppo", "ppo_shared", "sac", "td3", "bc", "bc_ppo"}
