@@ -242,8 +242,8 @@ class ExpertPolicy:
         room = np.min(np.column_stack([ahead, np.asarray(snap.arena) - ahead]), axis=1)
         for ob in snap.obstacles:
             room = np.minimum(room, obstacle_distance(obstacle_shape(ob), ahead))
-        near = (shapely.distance(body, centres) < 2 * rp.radius) & (room > rp.radius)
-        v = np.where(near, sign * self.params.backoff_speed * rp.v_max, 0.0)
+        backing = (shapely.distance(body, centres) < 2 * rp.radius) & (room > rp.radius)
+        v = np.where(backing, sign * self.params.backoff_speed * rp.v_max, 0.0)
         return v, np.zeros(3)
 
     def push_load(self, snap: Snapshot, rows: np.ndarray | None) -> np.ndarray | None:

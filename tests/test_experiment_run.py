@@ -344,10 +344,14 @@ def test_shipped_configs_are_valid():
     track = runner.load_config(REPO / "experiments" / "configs" / "tiers_track.yaml")
     assert track.tasks == ("track",) and track.action_mode == "velocity" and track.training_seeds == (0, 1, 2)
     assert [s.label for s in track.scenarios] == ["random"] and track.scenarios[0].seeds == tuple(range(20))
-    assert [p.label for p in track.policies] == ["expert", "zero", "bc", "bc_ppo"]
+    assert [p.label for p in track.policies] == ["expert", "zero", "bc", "bc_ppo", "bc_shared", "bc_ppo_shared"]
+    assert [p.wrapper for p in track.policies[2:]] == ["central", "central", "shared", "shared"]
     from baselines.train import load_hyperparams
-    hp = load_hyperparams("bc_ppo", "track", "central", track.policies[3].hyperparams)
-    assert hp["tracking"]["terminate_distance"] == 0.3 and hp["critic_warmup"] < track.policies[3].budget("random")
+    for policy in track.policies[3::2]:
+        hp = load_hyperparams("bc_ppo", "track", policy.wrapper, policy.hyperparams)
+        assert hp["tracking"]["terminate_distance"] == 0.3 and hp["critic_warmup"] < policy.budget("random")
+    shared = load_hyperparams("bc_ppo", "track", "shared", track.policies[5].hyperparams)
+    assert shared["critic_warmup"] == 3 * 50000 and track.policies[5].budget("random") == 3 * track.policies[3].budget("random")
     full = runner.load_config(REPO / "experiments" / "configs" / "full.yaml")
     labels = {p.label: p for p in full.policies}
     assert set(labels) == {"expert", "random", "ppo", "ppo_shared", "sac", "td3", "bc", "bc_ppo"}

@@ -91,8 +91,9 @@ class TransportParams:
     ``clearance_margin`` at every pose (checked exactly at poses ``footprint_step`` apart):
     passages narrower than the circle but wide enough for the rigid body moving along them."""
     footprint_step: float = 0.01
-    """Largest motion [m] of any footprint point between two poses of that check (the clearance
-    between them is within half of it of the poses')."""
+    """Spacing [m] of that check's poses, in motion of the footprint's farthest point: at most
+    this plus one path sample's motion (``ds`` on a straight piece, more in a turn, where the
+    footprint also rotates) between two checked poses."""
 
     def __post_init__(self) -> None:
         for name in ("cruise_fraction", "omega_fraction", "accel", "ds", "footprint_step"):
@@ -193,8 +194,9 @@ def _footprint_clear(V: np.ndarray, pts: np.ndarray, R: float, c0: np.ndarray, p
                      obstacles: Sequence, arena: tuple[float, float], margin: float, step: float) -> bool:
     """Whether the footprint (the object ``V`` and the robot discs at ``pts``, radius ``R``, as
     they stand with the centroid at ``c0``) clears every obstacle and wall by ``margin`` [m] at
-    each of the centroid poses ``poses`` (N, 3) ``(x, y, rotation since the start)``, taken so
-    that no footprint point moves more than ``step`` [m] between two checked poses."""
+    the centroid poses ``poses`` (N, 3) ``(x, y, rotation since the start)``: the first pose at or
+    past each multiple of ``step`` [m] of the footprint's largest point motion along them, and
+    the last (so checked poses lie at most ``step`` plus one pose's motion apart)."""
     rel_v, rel_p = V - c0, pts - c0
     reach = float(max(np.max(np.hypot(*rel_v.T)), np.max(np.hypot(*rel_p.T)) + R))
     motion = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(poses[:, :2], axis=0).T)

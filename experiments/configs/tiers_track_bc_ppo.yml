@@ -5,6 +5,8 @@
 # outweighs the position penalty near the reference (so ending an episode early never pays),
 # the episode ended when a robot strays 0.3 m from its reference, and references that wait for
 # a robot lagging by more than 0.1 m. Evaluations run the task as defined, without the options.
+# Shared wrapper: 4 batched games (12 robot rows), and the step counts in robot-steps (3 per
+# game step), so the same game steps as the centralized entry.
 track:
   n_envs: 8
   eval_freq: 100000
@@ -26,3 +28,9 @@ track:
     clip_range: 0.1
     ent_coef: 0.0
     policy_kwargs: {net_arch: [128, 128], log_std_init: -1.5}
+  shared:
+    n_envs: 4
+    eval_freq: 300000
+    checkpoint_freq: 300000
+    critic_warmup: 150000
+    model: {n_steps: 256, batch_size: 768}

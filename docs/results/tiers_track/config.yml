@@ -1,7 +1,7 @@
 name: tiers_track
 description: 'The track tier: the planner''s references tracked by the SMC (expert),
-  by a behaviour clone of it and by that clone fine-tuned with PPO, on 20 unseen random
-  scenarios, velocity mode.'
+  by a behaviour clone of it and by that clone fine-tuned with PPO (centralized and
+  shared wrappers), on 20 unseen random scenarios, velocity mode.'
 action_mode: velocity
 scenarios:
 - name: random
@@ -53,6 +53,20 @@ policies:
   label: bc_ppo
   wrapper: central
   timesteps: 250000
+  hyperparams: experiments/configs/tiers_track_bc_ppo.yml
+  tasks:
+  - track
+- name: bc
+  label: bc_shared
+  wrapper: shared
+  timesteps: 60000
+  hyperparams: null
+  tasks:
+  - track
+- name: bc_ppo
+  label: bc_ppo_shared
+  wrapper: shared
+  timesteps: 750000
   hyperparams: experiments/configs/tiers_track_bc_ppo.yml
   tasks:
   - track
