@@ -21,6 +21,20 @@ SUITE = sorted((ROOT / "experiments" / "scenarios" / "hard").glob("*.yaml"))
 CONFIG = ROOT / "experiments" / "configs" / "hard_suite.yaml"
 
 
+def suite_env(name: str):
+    """The env on the suite's scenario ``name``."""
+    return transport_v1.parallel_env(scenario=str(ROOT / "experiments" / "scenarios" / "hard" / f"{name}.yaml"))
+
+
+def solve(name: str) -> ExpertPolicy:
+    """The expert's first episode on ``name``, asserted a success without collisions."""
+    env = suite_env(name)
+    policy = ExpertPolicy(env)
+    run = rollout(env, policy, seed=0)
+    assert run.success and env.unwrapped.snapshot().collisions == 0
+    return policy
+
+
 def test_the_suite_has_24_valid_scenarios_each_saying_what_it_tests():
     assert len(SUITE) == 24
     for path in SUITE:
@@ -42,7 +56,7 @@ def test_a_committed_result_reproduces():
     with open(ROOT / "docs" / "results" / "hard_suite" / "episodes.csv", newline="") as f:
         committed = {r["unit"]: r for r in csv.DictReader(f)}
     row = committed["expert-bar_broadside"]
-    env = transport_v1.parallel_env(scenario=str(ROOT / "experiments" / "scenarios" / "hard" / "bar_broadside.yaml"))
+    env = suite_env("bar_broadside")
     run = rollout(env, ExpertPolicy(env), seed=0)
     assert run.success == (row["success"] == "True") and run.steps == int(row["steps"])
 
@@ -53,10 +67,7 @@ def test_the_expert_solves_the_cases_round_4_could_not_plan(name):
     """Round 4's expert never left the start on these (no formation on a 0.3 m square; a goal
     nearer an obstacle or a wall than the footprint's circumradius): the corner formations and
     the straight final leg solve them, and the episodes are deterministic, so the outcome is exact."""
-    env = transport_v1.parallel_env(scenario=str(ROOT / "experiments" / "scenarios" / "hard" / f"{name}.yaml"))
-    policy = ExpertPolicy(env)
-    run = rollout(env, policy, seed=0)
-    assert run.success and env.unwrapped.snapshot().collisions == 0
+    policy = solve(name)
     assert not any("planning failed" in why for _, why in policy.replan_reasons)
 
 
@@ -66,8 +77,4 @@ def test_the_expert_takes_the_hexagon_through_a_gap_too_tight_for_its_footprint_
     first expert turned the hexagon in re-orienting stages and ran out of time after a drift. The
     transport planned with the footprint's half-width and checked with the turning footprint
     (TransportParams.corridor, docs/method.md section 4f) takes it through, without a collision."""
-    env = transport_v1.parallel_env(scenario=str(ROOT / "experiments" / "scenarios" / "hard" / "hexagon_clutter.yaml"))
-    policy = ExpertPolicy(env)
-    run = rollout(env, policy, seed=0)
-    assert run.success and env.unwrapped.snapshot().collisions == 0
-    assert policy.plans[0].final  # the first plan goes for the goal, not a re-orienting stage
+    assert solve("hexagon_clutter").plans[0].final  # the first plan goes for the goal, not a re-orienting stage

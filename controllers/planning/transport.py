@@ -15,9 +15,8 @@ centroid c; its path is
 4. when 2 and 3 find nothing (a passage or a goal too tight for the circle), the same with
    obstacles and walls inflated only by the footprint's half-width across u (with a lead-in) or
    the direction to the goal, each candidate path accepted only if the footprint itself,
-   turning with the path, clears everything by ``clearance_margin`` at poses at most
-   ``footprint_step`` apart
-   (``TransportParams.corridor``; docs/method.md section 4f).
+   turning with the path, clears everything by ``clearance_margin`` at poses
+   ``footprint_step`` apart (``TransportParams.corridor``; docs/method.md section 4f).
 
 Corners (design choice, docs/planning.md): smoothed, never stop-and-re-form. Each corner of
 turn angle theta becomes a symmetric "smootherstep" turn: heading psi(sigma) = psi_0 + theta
@@ -87,8 +86,8 @@ class TransportParams:
     corridor: bool = True
     """When no path of the footprint's circle (nor a final leg) reaches the goal, plan again with
     obstacles and walls inflated only by the footprint's half-width across u (with a lead-in)
-    or the direction to the goal, and accept a path only if the footprint itself, turning with the path, clears everything by
-    ``clearance_margin`` at every pose (checked exactly at poses ``footprint_step`` apart):
+    or the direction to the goal, and accept a path only if the footprint itself, turning with
+    the path, clears everything by ``clearance_margin`` at poses ``footprint_step`` apart:
     passages narrower than the circle but wide enough for the rigid body moving along them."""
     footprint_step: float = 0.01
     """Spacing [m] of that check's poses, in motion of the footprint's farthest point: at most
@@ -173,6 +172,13 @@ def _footprint(vertices: np.ndarray, points: np.ndarray, R: float) -> list[shape
     return [shapely.Polygon(vertices), *discs]
 
 
+def _distance_target(obstacle) -> tuple[shapely.Geometry, float]:
+    """``(geometry, pad)`` [m]: an obstacle's distance from anything is its distance to the
+    geometry minus pad (a disc: its centre and radius; a polygon: itself and 0)."""
+    ob = obstacle_shape(obstacle)
+    return (shapely.Point(*ob.center), ob.radius) if isinstance(ob, CircleObstacle) else (ob, 0.0)
+
+
 def _straight_clear(pieces: list[shapely.Geometry], shift: np.ndarray, obstacles: Sequence,
                     arena: tuple[float, float], margin: float) -> bool:
     swept = shapely.union_all([shapely.convex_hull(shapely.union(p, shapely.affinity.translate(p, *shift)))
@@ -181,11 +187,8 @@ def _straight_clear(pieces: list[shapely.Geometry], shift: np.ndarray, obstacles
     if not shapely.box(margin, margin, width - margin, height - margin).covers(swept):
         return False
     for ob in obstacles:
-        ob = obstacle_shape(ob)
-        if isinstance(ob, CircleObstacle):
-            if swept.distance(shapely.Point(*ob.center)) < ob.radius + margin:
-                return False
-        elif swept.distance(ob) < margin:
+        target, pad = _distance_target(ob)
+        if swept.distance(target) < pad + margin:
             return False
     return True
 
@@ -217,11 +220,7 @@ def _footprint_clear(V: np.ndarray, pts: np.ndarray, R: float, c0: np.ndarray, p
     bodies = shapely.polygons(verts)
     centres = shapely.points(discs.reshape(-1, 2))
     for ob in obstacles:
-        ob = obstacle_shape(ob)
-        if isinstance(ob, CircleObstacle):
-            target, pad = shapely.Point(*ob.center), ob.radius
-        else:
-            target, pad = ob, 0.0
+        target, pad = _distance_target(ob)
         if (np.min(shapely.distance(bodies, target)) < pad + margin
                 or np.min(shapely.distance(centres, target)) < pad + R + margin):
             return False
@@ -435,6 +434,7 @@ def plan_transport(formation_points: np.ndarray, object_vertices: Sequence[Seque
         rows[0, :, :2] = pts
         return TransportReference(np.zeros(1), rows, np.array([[c0[0], c0[1], 0.0]]), np.array([c0, goal]))
     lead = None if lead_in is None else np.asarray(lead_in, dtype=float) / float(np.hypot(*lead_in))
+    straight_to_goal = _straight_clear(pieces, to_goal, obstacles, arena, margin)
 
     def attempt(inflation: float, exact: bool) -> TransportReference:
         """Plan with obstacles and walls inflated by ``inflation`` [m] (+ margin); ``exact``: the
@@ -472,7 +472,7 @@ def plan_transport(formation_points: np.ndarray, object_vertices: Sequence[Seque
                                final_leg=final_leg, footprint=(V, R) if exact else None)
 
         try:
-            return timed(route(goal, _straight_clear(pieces, to_goal, obstacles, arena, margin)))
+            return timed(route(goal, straight_to_goal))
         except NoPathError as err:
             if free().point_clear(goal):
                 raise
@@ -511,8 +511,9 @@ def plan_transport(formation_points: np.ndarray, object_vertices: Sequence[Seque
         return attempt(rho, exact=False)
     except NoPathError as err:
         heading = lead if lead is not None else to_goal / float(np.hypot(*to_goal))
-        half_width = max(float(np.max(np.abs(_body_offsets(V, c0, math.atan2(heading[1], heading[0]))[1]))),
-                         float(np.max(np.abs(_body_offsets(pts, c0, math.atan2(heading[1], heading[0]))[1]))) + R)
+        across = math.atan2(heading[1], heading[0])
+        half_width = max(float(np.max(np.abs(_body_offsets(V, c0, across)[1]))),
+                         float(np.max(np.abs(_body_offsets(pts, c0, across)[1]))) + R)
         if not params.corridor or half_width >= rho - resolution:
             raise
         circle = err

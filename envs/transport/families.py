@@ -104,8 +104,7 @@ each kind equally likely) and up to 5 obstacles instead of 4."""
 DEFAULT_PARAMS = {"random": DEFAULT_RANDOM_PARAMS, "push": PUSH_PARAMS, "push_turn": PUSH_TURN_PARAMS,
                   "approach": APPROACH_PARAMS, "random_wide": WIDE_PARAMS}
 """Each family's default ``generator`` params."""
-PARAMS_TYPES = {"random": RandomScenarioParams, "push": PushScenarioParams, "push_turn": PushScenarioParams,
-                "approach": RandomScenarioParams, "random_wide": RandomScenarioParams}
+PARAMS_TYPES = {name: type(params) for name, params in DEFAULT_PARAMS.items()}
 """The params type each family takes."""
 DEFAULT_MAX_CYCLES = {"random": 4000, "push": 600, "push_turn": 800, "approach": 1500, "random_wide": 4000}
 """Each family's episode length when the env is given no ``max_cycles`` [steps of 0.1 s]. A
