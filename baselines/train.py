@@ -2,7 +2,8 @@
 
     python -m baselines.train --algo ppo|sac|td3|bc|bc_ppo --task transport|track \\
         --scenario NAME|PATH --timesteps N --seed S --out DIR [--wrapper central|shared] \\
-        [--action-mode torque|velocity] [--hyperparams FILE] [--n-envs N] [--demos FILE] [--no-progress]
+        [--action-mode torque|velocity] [--hyperparams FILE] [--n-envs N] [--demos FILE] \
+        [--randomization default] [--no-progress]
     python -m baselines.train --resume DIR
 
 What ``--timesteps`` counts: env steps of RL training for ppo, sac, td3 (on the centralized
@@ -45,6 +46,11 @@ evaluations, like ``experiments.evaluate``, run the task as it is defined.
 
 ``reward_split`` (default ``team``): the env's ``reward_split``; ``robot`` (the shared wrapper
 only) gives each robot's row its own share of the reward (``TransportEnv``'s Rewards).
+
+``observe`` (default ``all``): what the policy network reads of its observation; ``reference``
+(track only) reads each robot's six reference fields and nothing else
+(``baselines.features.ReferenceFeatures``: the clone then no longer copies the robot's own
+velocity). The observation itself, and so the env and the saved model's spaces, are unchanged.
 
 ``critic_warmup`` (bc_ppo only; default 0): the first that many of the ``--timesteps`` PPO
 steps update the value network alone, the actor frozen as cloned (``frozen_actor``), so that
@@ -120,7 +126,7 @@ HYPERPARAMS_DIR = pathlib.Path(__file__).resolve().parent / "hyperparams"
 TRAIN_SEED, EVAL_SEED, DEMO_SEED = 1_000_000, 2_000_000, 3_000_000
 SEED_STRIDE = 1000
 ENTRY_KEYS = {"n_envs", "eval_freq", "eval_episodes", "checkpoint_freq", "model", "bc", "demo_steps", "demo_noise",
-              "action_noise_std", "normalize", "critic_warmup", "tracking", "reward_split", "shared"}
+              "action_noise_std", "normalize", "critic_warmup", "tracking", "reward_split", "observe", "shared"}
 EVAL_EPISODES = 10
 """The default ``eval_episodes``: episodes per training-time evaluation (games, for the shared wrapper)."""
 NORMALIZE_KEYS = ("norm_obs", "norm_reward", "clip_obs", "clip_reward", "gamma")
@@ -184,6 +190,14 @@ def load_hyperparams(algo: str, task: str, wrapper: str, path: os.PathLike | Non
         if entry["reward_split"] == "robot" and wrapper != "shared":
             raise ConfigError(f"{path}: {task}.reward_split 'robot' is for the shared wrapper (one robot per row); "
                               "the centralized wrapper learns the team reward")
+    if "observe" in entry:
+        from .features import OBSERVE
+
+        if entry["observe"] not in OBSERVE:
+            raise ConfigError(f"{path}: {task}.observe must be one of {', '.join(OBSERVE)}, got {entry['observe']!r}")
+        if entry["observe"] == "reference" and task != "track":
+            raise ConfigError(f"{path}: {task}.observe 'reference' is for the track task only (its observation "
+                              "holds the planner's reference)")
     if "critic_warmup" in entry:
         value = entry["critic_warmup"]
         if algo != "bc_ppo":
@@ -286,6 +300,10 @@ class TrainConfig:
     hyperparams: dict = dataclasses.field(default_factory=dict)
     demos: str | None = None
     """An existing demonstration dataset for bc/bc_ppo (else one is collected)."""
+    randomization: str | None = None
+    """Domain randomization of the training, demonstration and training-time evaluation envs:
+    a preset name of ``envs.transport.randomization.RANDOMIZATION_PRESETS`` (docs/method.md
+    #domain-randomization), or None (off; config.yml then has no such key, as before)."""
 
     def __post_init__(self) -> None:
         check_choices(self.algo, self.task, self.wrapper)
@@ -305,6 +323,12 @@ class TrainConfig:
         object.__setattr__(self, "scenario", spec.spec)
         if self.demos is not None and self.algo not in ("bc", "bc_ppo"):
             raise ConfigError(f"--demos is for bc and bc_ppo, not {self.algo}")
+        if self.randomization is not None:
+            from envs.transport.randomization import RANDOMIZATION_PRESETS
+
+            if self.randomization not in RANDOMIZATION_PRESETS:
+                raise ConfigError(f"--randomization must be one of {', '.join(RANDOMIZATION_PRESETS)}, "
+                                  f"got {self.randomization!r}")
         if "normalize" in self.hyperparams:  # resolved, so that config.yml says every setting
             try:
                 normalize = normalize_kwargs(self.algo, self.hyperparams)
@@ -316,10 +340,15 @@ class TrainConfig:
         kwargs = {"scenario": self.scenario, "action_mode": self.action_mode}
         if self.hyperparams.get("reward_split", "team") != "team":
             kwargs["reward_split"] = self.hyperparams["reward_split"]
+        if self.randomization is not None:
+            kwargs["randomization"] = self.randomization
         return kwargs
 
     def to_dict(self) -> dict:
-        return dataclasses.asdict(self)
+        data = dataclasses.asdict(self)
+        if data["randomization"] is None:  # the config.yml of a run without it reads as before
+            del data["randomization"]
+        return data
 
 
 # ---------------------------------------------------------------------- envs
@@ -510,6 +539,10 @@ def _new_model(cfg: TrainConfig, hp: dict, env):
 
         n = env.action_space.shape[0]
         kwargs["action_noise"] = NormalActionNoise(np.zeros(n), float(hp["action_noise_std"]) * np.ones(n))
+    if hp.get("observe", "all") != "all":
+        from .features import policy_kwargs
+
+        kwargs["policy_kwargs"] = {**kwargs.get("policy_kwargs", {}), **policy_kwargs(hp["observe"], cfg.wrapper)}
     try:
         return sb3_class(cfg.algo)(policy, env, seed=cfg.seed, verbose=0, device="cpu", **kwargs)
     except TypeError as exc:
@@ -695,6 +728,9 @@ def main(argv=None) -> int:
     parser.add_argument("--hyperparams", type=pathlib.Path, default=None, help="hyperparameter YAML (default: the built-in)")
     parser.add_argument("--n-envs", default=None, help="training games, overriding the hyperparameters' n_envs")
     parser.add_argument("--demos", default=None, help="an existing demonstration dataset (bc, bc_ppo)")
+    parser.add_argument("--randomization", default=None,
+                        help="domain randomization preset of the training envs (default: off); see "
+                             "docs/method.md#domain-randomization")
     parser.add_argument("--resume", type=pathlib.Path, default=None, help="continue the run in this folder")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     raw = sys.argv[1:] if argv is None else list(argv)
@@ -723,7 +759,8 @@ def main(argv=None) -> int:
             if args.n_envs is not None:
                 hp["n_envs"] = parse_n_envs(args.n_envs)
             cfg = TrainConfig(args.algo, args.task, args.scenario, args.timesteps, args.seed, args.wrapper,
-                              args.action_mode, hp, None if args.demos is None else str(pathlib.Path(args.demos).resolve()))
+                              args.action_mode, hp, None if args.demos is None else str(pathlib.Path(args.demos).resolve()),
+                              args.randomization)
             out, resume = args.out, False
         command = "python -m baselines.train " + shlex.join(raw)
         result = train(cfg, out, progress_bar=not args.no_progress, resume=resume, command=command)

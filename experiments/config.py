@@ -18,11 +18,13 @@ from baselines.train import ALGOS, OFF_POLICY, SEED_STRIDE, WRAPPERS, load_hyper
 from baselines.train import ConfigError as TrainConfigError
 from envs.files import read_yaml
 from envs.transport.env import ACTION_MODES
+from envs.transport.randomization import RANDOMIZATION_PRESETS
 from envs.transport.scenario_spec import ScenarioSpecError, resolve_scenario
 
 from .evaluate import FIXED_POLICIES
 
-TOP_KEYS = {"name", "description", "action_mode", "scenarios", "tasks", "policies", "training_seeds", "evaluation"}
+TOP_KEYS = {"name", "description", "action_mode", "scenarios", "tasks", "policies", "training_seeds", "evaluation",
+            "randomization"}
 """The keys a config may have (``name``, ``scenarios`` and ``policies`` are required)."""
 POLICY_KEYS = {"name", "label", "wrapper", "timesteps", "hyperparams", "tasks"}
 """The keys of a policy mapping."""
@@ -270,9 +272,15 @@ class Experiment:
     """The default evaluation episodes."""
     description: str = ""
     """Free text, kept in the resolved config."""
+    randomization: str | None = None
+    """Domain randomization for every training and evaluation of the run: a preset name of
+    ``envs.transport.randomization.RANDOMIZATION_PRESETS``, or None (off)."""
 
     def __post_init__(self) -> None:
         _label(self.name, "name")
+        if self.randomization is not None and self.randomization not in RANDOMIZATION_PRESETS:
+            raise ConfigError(f"must be one of {', '.join(RANDOMIZATION_PRESETS)} (or absent: off), "
+                              f"got {self.randomization!r}", "randomization")
         if self.action_mode not in ACTION_MODES:
             raise ConfigError(f"must be {' or '.join(ACTION_MODES)}, got {self.action_mode!r}", "action_mode")
         _distinct(self.tasks, "tasks", TASKS, f"from {TASKS}")
@@ -316,7 +324,7 @@ class Experiment:
             "policies": [dataclasses.asdict(p) | {"tasks": list(p.tasks)} for p in self.policies],
             "training_seeds": list(self.training_seeds),
             "evaluation": dataclasses.asdict(self.evaluation),
-        }
+        } | ({} if self.randomization is None else {"randomization": self.randomization})
 
     def units(self) -> list[Unit]:
         """Training units first (policy, task, scenario, seed), then evaluations."""
@@ -371,4 +379,4 @@ def load_config(path: os.PathLike) -> Experiment:
         parts[key] = tuple(entries)
     return Experiment(name=data["name"], action_mode=data.get("action_mode", "torque"), tasks=tasks,
                       training_seeds=tuple(seeds), evaluation=evaluation, description=data.get("description", ""),
-                      **parts)
+                      randomization=data.get("randomization"), **parts)

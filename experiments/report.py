@@ -116,6 +116,9 @@ def _markdown(exp, run_dir: pathlib.Path, rows: list[dict], sections: list[Secti
     lines.append(f"* Machine: {_machine()}")
     lines.append(f"* Software: {_versions()}")
     lines.append(f"* Action mode: {exp.action_mode}; training seeds: {', '.join(map(str, exp.training_seeds))}")
+    if exp.randomization is not None:
+        lines.append(f"* Domain randomization: `{exp.randomization}` (docs/method.md#domain-randomization), in every "
+                     "training and evaluation")
     for sc in exp.scenarios:
         lines.append(f"* Scenario `{sc.label}`: evaluation reset seeds {_seed_text(sc.seeds)} ({_count(len(sc.seeds), 'episode')})")
     lines.append("")

@@ -22,6 +22,7 @@ policies:
   - {name: sac, timesteps: {random: 50000}}          # per-scenario budgets: only these scenarios
 training_seeds: [0, 1]           # one model per learned policy x task x scenario x seed
 evaluation: {episodes: 3, seed: 0}   # per fixed scenario: episodes with reset seeds seed, seed+1, ...
+randomization: default           # optional: domain randomization of every training and evaluation
 ```
 
 The config is read into the frozen dataclasses of ``experiments.config`` (``load_config``), all
@@ -108,7 +109,7 @@ def _train_unit(unit: Unit, exp: Experiment, run_dir: pathlib.Path) -> str:
     p = unit.policy
     hp = load_hyperparams(p.name, unit.task, p.wrapper, p.hyperparams)
     cfg = TrainConfig(p.name, unit.task, unit.scenario.spec, p.budget(unit.scenario.label), unit.seed, p.wrapper,
-                      exp.action_mode, hp)
+                      exp.action_mode, hp, randomization=exp.randomization)
     resume = (out / "config.yml").is_file()
     result = train(cfg, out, progress_bar=False, resume=resume,
                    command=f"(experiments.run unit {unit.id})")
@@ -126,7 +127,7 @@ def _eval_unit(unit: Unit, exp: Experiment, run_dir: pathlib.Path) -> str:
     model = run_dir / "models" / unit.id / "final_model.zip" if unit.kind == "eval" and unit.depends else None
     seeds, trajectory = unit.scenario.seeds, {}
     evaluated = evaluate(unit.policy.name, unit.scenario.spec, len(seeds), seeds[0], exp.action_mode, model=model,
-                         progress=False, trajectory=trajectory)
+                         progress=False, trajectory=trajectory, randomization=exp.randomization)
     fixed = unit.policy.fixed
     result = {"unit": unit.id, "policy": unit.policy.label, "algo": unit.policy.name,
               "wrapper": None if fixed else unit.policy.wrapper,

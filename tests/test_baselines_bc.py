@@ -272,6 +272,26 @@ def test_track_model_evaluates_with_tracking_figures(track_clone, tmp_path):
 
 
 @pytest.mark.slow
+def test_a_clone_of_the_reference_fields_alone_tracks_closer(track_clone, tmp_path_factory):
+    """The copycat problem (baselines/features.py): fitted on the same demonstrations, a clone
+    that reads only the six reference fields (``observe: reference``) tracks its references
+    more closely than one that also reads the rest of the observation, the robot's own
+    velocity among it."""
+    cfg, out, _ = track_clone
+    hp = {**load_hyperparams("bc", "track", "shared"), "observe": "reference"}
+    ref_cfg = TrainConfig("bc", "track", "paper_convex", 3000, 0, "shared", "velocity", hp, demos=str(out / "demos.npz"))
+    ref_out = built_once(tmp_path_factory, "baselines-bc-track-reference",
+                         lambda folder: train(ref_cfg, folder / "run", progress_bar=False)) / "run"
+    env = transport_v1.parallel_env(scenario="paper_convex", action_mode="velocity")
+    rmse = {}
+    for name, folder in (("all", out), ("reference", ref_out)):
+        episode = evaluate.run_episode(env, LearnedPolicy(folder / "final_model.zip", env), seed=0, max_steps=HORIZON)
+        rmse[name] = episode["reference_rmse_m"]
+    # Measured: 12.8 mm against 24.2 mm (reference RMSE over the episode, seed 0).
+    assert rmse["reference"] < 0.75 * rmse["all"], rmse
+
+
+@pytest.mark.slow
 def test_velocity_model_in_torque_mode_is_an_error(track_clone, tmp_path, capsys):
     _, out, _ = track_clone
     code = evaluate.main(["--policy", "bc", "--model", str(out / "final_model.zip"), "--scenario", "paper_convex",

@@ -528,3 +528,27 @@ def test_critic_warmup_is_checked_and_counts_in_the_budget(tmp_path):
     assert result["timesteps"] == 128 and not result["resumed"]
     progress = (tmp_path / "run" / "logs" / "session_0" / "progress.csv").read_text().splitlines()
     assert len(progress) >= 3  # the warm-up's and the fine-tuning's updates, in one log
+
+
+def test_training_under_domain_randomization(tmp_path):
+    """``randomization`` reaches the demonstration and training envs and config.yml; a run
+    without it writes config.yml as before (no such key)."""
+    with pytest.raises(T.ConfigError, match="--randomization must be one of default, got 'wild'"):
+        T.TrainConfig("bc", "transport", "paper_convex", 1, 0, randomization="wild")
+    plain = T.TrainConfig("ppo", "transport", "paper_convex", 64, 0)
+    assert "randomization" not in plain.to_dict() and "randomization" not in plain.env_kwargs()
+    demos = {}
+    for name, randomization in (("plain", None), ("randomized", "default")):
+        hp = tiny("bc", "transport", "central")
+        cfg = T.TrainConfig("bc", "transport", "paper_convex", 1, 0, "central", "velocity", hp,
+                            randomization=randomization)
+        T.train(cfg, tmp_path / name, progress_bar=False)
+        saved = yaml.safe_load((tmp_path / name / "config.yml").read_text())
+        assert saved.get("randomization") == randomization and T.read_config(tmp_path / name) == cfg
+        with np.load(tmp_path / name / "demos.npz") as f:
+            demos[name] = f["observations"]
+    # the same seeds: the demonstrations start alike (observation noise aside) and then differ
+    assert demos["plain"].shape[1:] == demos["randomized"].shape[1:]
+    n = min(len(demos["plain"]), len(demos["randomized"]))
+    assert not np.allclose(demos["plain"][:n], demos["randomized"][:n])
+    assert T.main(["--algo", "ppo", "--timesteps", "8", "--out", str(tmp_path / "cli"), "--randomization", "wild"]) == 2

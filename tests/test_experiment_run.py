@@ -301,6 +301,7 @@ BAD_CONFIGS = {
     "label used twice": (_set(["policies", 1], {"name": "random", "label": "expert"}), "'policies[1].label'"),
     "no episodes": (_set(["evaluation", "episodes"], 0), "'evaluation.episodes'"),
     "unknown task": (_set(["tasks"], ["transport", "carry"]), "'tasks'"),
+    "unknown randomization preset": (_set(["randomization"], "wild"), "'randomization'"),
 }
 
 
@@ -344,14 +345,19 @@ def test_shipped_configs_are_valid():
     track = runner.load_config(REPO / "experiments" / "configs" / "tiers_track.yaml")
     assert track.tasks == ("track",) and track.action_mode == "velocity" and track.training_seeds == (0, 1, 2)
     assert [s.label for s in track.scenarios] == ["random"] and track.scenarios[0].seeds == tuple(range(20))
-    assert [p.label for p in track.policies] == ["expert", "zero", "bc", "bc_ppo", "bc_shared", "bc_ppo_shared"]
-    assert [p.wrapper for p in track.policies[2:]] == ["central", "central", "shared", "shared"]
+    assert [p.label for p in track.policies] == ["expert", "zero", "bc_shared_all", "bc", "bc_shared", "bc_ppo_shared",
+                                                 "ppo_shared"]
+    assert [p.wrapper for p in track.policies[2:]] == ["shared", "central", "shared", "shared", "shared"]
     from baselines.train import load_hyperparams
-    for policy in track.policies[3::2]:
-        hp = load_hyperparams("bc_ppo", "track", policy.wrapper, policy.hyperparams)
-        assert hp["tracking"]["terminate_distance"] == 0.3 and hp["critic_warmup"] < policy.budget("random")
-    shared = load_hyperparams("bc_ppo", "track", "shared", track.policies[5].hyperparams)
-    assert shared["critic_warmup"] == 3 * 50000 and track.policies[5].budget("random") == 3 * track.policies[3].budget("random")
+    resolved = {p.label: load_hyperparams(p.name, "track", p.wrapper, p.hyperparams) for p in track.policies[2:]}
+    # the copycat ablation reads the whole observation, every other network the reference fields
+    assert [hp.get("observe", "all") for hp in resolved.values()] == ["all"] + ["reference"] * 4
+    for label in ("bc_ppo_shared", "ppo_shared"):
+        assert resolved[label]["tracking"]["terminate_distance"] == 0.3
+        assert track.policies[[p.label for p in track.policies].index(label)].budget("random") == 1_500_000
+    assert resolved["bc_ppo_shared"]["critic_warmup"] == 3 * 50000
+    dr = runner.load_config(REPO / "experiments" / "configs" / "tiers_track_dr.yaml")
+    assert dr.randomization == "default" and dr.action_mode == "velocity" and dr.tasks == ("track",)
     full = runner.load_config(REPO / "experiments" / "configs" / "full.yaml")
     labels = {p.label: p for p in full.policies}
     assert set(labels) == {"expert", "random", "ppo", "ppo_shared", "sac", "td3", "bc", "bc_ppo"}
@@ -526,3 +532,22 @@ def test_per_scenario_budgets_train_only_those_scenarios(tmp_path):
     path.write_text("name: tiers\nscenarios: [push]\npolicies:\n  - {name: ppo, timesteps: {push: 0}}\n")
     with pytest.raises(ConfigError, match=r"timesteps.push.*must be an integer >= 1"):
         load_config(path)
+
+
+# ---------------------------------------------------------------------- domain randomization
+def test_a_randomized_config_randomizes_every_evaluation_and_says_so(tmp_path):
+    config = fixed_config(tmp_path, scenarios=["paper_convex"], policies=["expert"], randomization="default")
+    plain = fixed_config(tmp_path, "plain.yaml", scenarios=["paper_convex"], policies=["expert"])
+    assert load_config(config).resolved["randomization"] == "default"
+    assert "randomization" not in load_config(plain).resolved  # a config without it resolves as before
+    runs = {}
+    for name, path in (("randomized", config), ("plain", plain)):
+        assert runner.main([str(path), "--out", str(tmp_path / name), "--quiet"]) == 0
+        runs[name] = json.loads((tmp_path / name / "evals" / "expert-paper_convex.json").read_text())
+    episode = runs["randomized"]["per_episode"][0]
+    assert set(episode["randomization"]) >= {"object_mass", "object_friction", "motor_scale"}
+    assert "randomization" not in runs["plain"]["per_episode"][0]
+    assert episode["tracking_rmse_m"] != runs["plain"]["per_episode"][0]["tracking_rmse_m"]  # other physics
+    report = (tmp_path / "randomized" / "REPORT.md").read_text()
+    assert "* Domain randomization: `default`" in report
+    assert "Domain randomization" not in (tmp_path / "plain" / "REPORT.md").read_text()

@@ -1,13 +1,16 @@
 # BC -> PPO for experiments/configs/tiers_track.yaml: baselines/hyperparams/bc_ppo.yml's track
-# entry with 8 batched training games, 60,000 SMC demonstration steps, a 50,000-step critic
-# warm-up (the actor frozen as cloned), evaluations every 100,000 steps on 10 held-out episodes,
-# and the track task's training options: a per-robot tracking bonus exp(-(e / 0.05 m)^2) that
-# outweighs the position penalty near the reference (so ending an episode early never pays),
-# the episode ended when a robot strays 0.3 m from its reference, and references that wait for
-# a robot lagging by more than 0.1 m. Evaluations run the task as defined, without the options.
-# Shared wrapper: 4 batched games (12 robot rows), and the step counts in robot-steps (3 per
-# game step), so the same game steps as the centralized entry.
+# entry with the network reading only each robot's six reference fields (observe: reference,
+# baselines/features.py: the clone does not copy the robot's own velocity), 8 batched training
+# games, 60,000 SMC demonstration steps, a 50,000-step critic warm-up (the actor frozen as
+# cloned), evaluations every 100,000 steps on 10 held-out episodes, and the track task's
+# training options: a per-robot tracking bonus exp(-(e / 0.05 m)^2) that outweighs the position
+# penalty near the reference (so ending an episode early never pays), the episode ended when a
+# robot strays 0.3 m from its reference, and references that wait for a robot lagging by more
+# than 0.1 m. Evaluations run the task as defined, without the options.
+# Shared wrapper (the config's row): 4 batched games (12 robot rows), the step counts in
+# robot-steps (3 per game step): the warm-up 150,000, evaluations every 300,000.
 track:
+  observe: reference
   n_envs: 8
   eval_freq: 100000
   eval_episodes: 10

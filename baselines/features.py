@@ -1,0 +1,64 @@
+"""What a policy network reads of its observation: SB3 features extractors.
+
+``ReferenceFeatures`` (the ``observe: reference`` hyperparameter of ``baselines.train``, for
+the ``track`` task): the network reads only each robot's ``tracking.REFERENCE_FIELDS``, the six
+numbers the sliding-mode controller it replaces acts on (its reference relative to the robot,
+and the reference speeds), and none of the base env's 71 entries.
+
+Why: a clone that also reads the robot's own velocity learns to copy it. In velocity mode that
+velocity is the previous step's set-point, so it predicts the next label well (the copycat
+problem of behaviour cloning with such inputs, de Haan et al. 2019) but turns late: on the
+``track`` task its median episode was 18 mm off the references where the SMC's is 3 mm, and a
+robot that touched an obstacle could lose its reference for good. Fitted on the same
+demonstrations and reading only these six fields, the clone's median episode is 9 mm off, and
+3.5 mm after PPO fine-tuning (docs/results.md#the-track-tier).
+"""
+
+from __future__ import annotations
+
+import gymnasium
+import torch
+from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
+
+from .tracking import REFERENCE_FIELDS
+
+OBSERVE = ("all", "reference")
+"""The ``observe`` hyperparameter's values: the whole observation (SB3's default flattening),
+or ``reference`` (``ReferenceFeatures``; the ``track`` task only)."""
+
+
+class ReferenceFeatures(BaseFeaturesExtractor):
+    """The last ``len(REFERENCE_FIELDS)`` (6) entries of each of ``rows`` equal observation rows,
+    concatenated in row order: (..., rows x (D + 6)) -> (..., rows x 6). No parameters.
+
+    Args:
+        observation_space: the model's flat Box, ``rows`` track observation rows end to end.
+        rows: 1 for the shared wrapper (one robot's row), 3 for the centralized one.
+    """
+
+    def __init__(self, observation_space: gymnasium.spaces.Box, rows: int = 1):
+        size = int(observation_space.shape[0])
+        k = len(REFERENCE_FIELDS)
+        if not (isinstance(rows, int) and rows >= 1) or len(observation_space.shape) != 1 or size % rows \
+                or size // rows <= k:
+            raise ValueError(f"ReferenceFeatures: an observation of shape {observation_space.shape} is not {rows} "
+                             f"rows ending in the {k} reference fields")
+        super().__init__(observation_space, features_dim=rows * k)
+        self.rows, self.row = rows, size // rows
+
+    def forward(self, observations: torch.Tensor) -> torch.Tensor:
+        k = len(REFERENCE_FIELDS)
+        rows = observations.reshape(*observations.shape[:-1], self.rows, self.row)
+        return rows[..., -k:].reshape(*observations.shape[:-1], self.rows * k)
+
+
+def policy_kwargs(observe: str, wrapper: str) -> dict:
+    """The SB3 ``policy_kwargs`` entries that make the network read ``observe`` of a model on
+    ``wrapper``'s observations: none for ``all``, ``ReferenceFeatures`` with the wrapper's rows
+    for ``reference``."""
+    if observe not in OBSERVE:
+        raise ValueError(f"observe must be one of {', '.join(OBSERVE)}, got {observe!r}")
+    if observe == "all":
+        return {}
+    return {"features_extractor_class": ReferenceFeatures,
+            "features_extractor_kwargs": {"rows": 3 if wrapper == "central" else 1}}
