@@ -1,7 +1,8 @@
 name: tiers_track
 description: 'The track tier: the planner''s references tracked by the SMC (expert),
-  by a behaviour clone of it and by that clone fine-tuned with PPO (centralized and
-  shared wrappers), on 20 unseen random scenarios, velocity mode.'
+  by behaviour clones of it (reading the reference fields, or the whole observation),
+  by the clone fine-tuned with PPO and by PPO from scratch, on 20 unseen random scenarios,
+  velocity mode.'
 action_mode: velocity
 scenarios:
 - name: random
@@ -43,31 +44,38 @@ policies:
   hyperparams: null
   tasks: []
 - name: bc
-  label: bc
-  wrapper: central
+  label: bc_shared_all
+  wrapper: shared
   timesteps: 60000
   hyperparams: null
   tasks:
   - track
-- name: bc_ppo
-  label: bc_ppo
+- name: bc
+  label: bc
   wrapper: central
-  timesteps: 250000
-  hyperparams: experiments/configs/tiers_track_bc_ppo.yml
+  timesteps: 60000
+  hyperparams: experiments/configs/tiers_track_bc.yml
   tasks:
   - track
 - name: bc
   label: bc_shared
   wrapper: shared
   timesteps: 60000
-  hyperparams: null
+  hyperparams: experiments/configs/tiers_track_bc.yml
   tasks:
   - track
 - name: bc_ppo
   label: bc_ppo_shared
   wrapper: shared
-  timesteps: 750000
+  timesteps: 1500000
   hyperparams: experiments/configs/tiers_track_bc_ppo.yml
+  tasks:
+  - track
+- name: ppo
+  label: ppo_shared
+  wrapper: shared
+  timesteps: 1500000
+  hyperparams: experiments/configs/tiers_track_ppo.yml
   tasks:
   - track
 training_seeds:

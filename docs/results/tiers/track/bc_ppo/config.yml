@@ -1,11 +1,12 @@
 algo: bc_ppo
 task: track
 scenario: random
-timesteps: 750000
+timesteps: 1500000
 seed: 2
 wrapper: shared
 action_mode: velocity
 hyperparams:
+  observe: reference
   n_envs: 4
   eval_freq: 300000
   eval_episodes: 10
