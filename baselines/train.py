@@ -2,7 +2,7 @@
 
     python -m baselines.train --algo ppo|sac|td3|bc|bc_ppo --task transport|track \\
         --scenario NAME|PATH --timesteps N --seed S --out DIR [--wrapper central|shared] \\
-        [--action-mode torque|velocity] [--hyperparams FILE] [--n-envs N] [--demos FILE] \
+        [--action-mode torque|velocity] [--hyperparams FILE] [--n-envs N] [--demos FILE] \\
         [--randomization default] [--no-progress]
     python -m baselines.train --resume DIR
 

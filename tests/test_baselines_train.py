@@ -551,4 +551,11 @@ def test_training_under_domain_randomization(tmp_path):
     assert demos["plain"].shape[1:] == demos["randomized"].shape[1:]
     n = min(len(demos["plain"]), len(demos["randomized"]))
     assert not np.allclose(demos["plain"][:n], demos["randomized"][:n])
+    # the training games, single and batched, and the training-time evaluation env
+    randomized = T.TrainConfig("ppo", "transport", "paper_convex", 64, 0, randomization="default")
+    single, batched = T.make_vec_env(randomized, 1, 0, None), T.make_vec_env(randomized, 2, 0, None)
+    evaluation = T.make_vec_env(randomized, 1, 0, None, evaluation=True)
+    for env in (single.envs[0].unwrapped.parallel, batched.venv.parallel.world_env(1), evaluation.envs[0].unwrapped.parallel):
+        assert env.unwrapped.randomization is not None
+    assert T.make_vec_env(plain, 1, 0, None).envs[0].unwrapped.parallel.unwrapped.randomization is None
     assert T.main(["--algo", "ppo", "--timesteps", "8", "--out", str(tmp_path / "cli"), "--randomization", "wild"]) == 2

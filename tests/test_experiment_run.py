@@ -358,6 +358,10 @@ def test_shipped_configs_are_valid():
     assert resolved["bc_ppo_shared"]["critic_warmup"] == 3 * 50000
     dr = runner.load_config(REPO / "experiments" / "configs" / "tiers_track_dr.yaml")
     assert dr.randomization == "default" and dr.action_mode == "velocity" and dr.tasks == ("track",)
+    sac = runner.load_config(REPO / "experiments" / "configs" / "tiers_track_sac.yaml")
+    assert [p.label for p in sac.policies] == ["expert", "sac"] and sac.scenarios == track.scenarios
+    sac_hp = load_hyperparams("sac", "track", "central", sac.policies[1].hyperparams)
+    assert sac_hp["observe"] == "reference" and sac_hp["tracking"] == resolved["ppo_shared"]["tracking"]
     full = runner.load_config(REPO / "experiments" / "configs" / "full.yaml")
     labels = {p.label: p for p in full.policies}
     assert set(labels) == {"expert", "random", "ppo", "ppo_shared", "sac", "td3", "bc", "bc_ppo"}
