@@ -49,8 +49,8 @@ only) gives each robot's row its own share of the reward (``TransportEnv``'s Rew
 
 ``observe`` (default ``all``): what the policy network reads of its observation; ``reference``
 (track only) reads each robot's six reference fields and nothing else
-(``baselines.features.ReferenceFeatures``: the clone then no longer copies the robot's own
-velocity). The observation itself, and so the env and the saved model's spaces, are unchanged.
+(``baselines.features.ReferenceFeatures``: a clone then cannot lean on inputs the SMC does not
+use). The observation itself, and so the env and the saved model's spaces, are unchanged.
 
 ``critic_warmup`` (bc_ppo only; default 0): the first that many of the ``--timesteps`` PPO
 steps update the value network alone, the actor frozen as cloned (``frozen_actor``), so that

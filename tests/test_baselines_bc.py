@@ -273,10 +273,9 @@ def test_track_model_evaluates_with_tracking_figures(track_clone, tmp_path):
 
 @pytest.mark.slow
 def test_a_clone_of_the_reference_fields_alone_tracks_closer(track_clone, tmp_path_factory):
-    """The copycat problem (baselines/features.py): fitted on the same demonstrations, a clone
+    """Causal confusion (baselines/features.py): fitted on the same demonstrations, a clone
     that reads only the six reference fields (``observe: reference``) tracks its references
-    more closely than one that also reads the rest of the observation, the robot's own
-    velocity among it."""
+    more closely than one that also reads the rest of the observation."""
     cfg, out, _ = track_clone
     hp = {**load_hyperparams("bc", "track", "shared"), "observe": "reference"}
     ref_cfg = TrainConfig("bc", "track", "paper_convex", 3000, 0, "shared", "velocity", hp, demos=str(out / "demos.npz"))

@@ -350,7 +350,7 @@ def test_shipped_configs_are_valid():
     assert [p.wrapper for p in track.policies[2:]] == ["shared", "central", "shared", "shared", "shared"]
     from baselines.train import load_hyperparams
     resolved = {p.label: load_hyperparams(p.name, "track", p.wrapper, p.hyperparams) for p in track.policies[2:]}
-    # the copycat ablation reads the whole observation, every other network the reference fields
+    # the ablation reads the whole observation, every other network the reference fields
     assert [hp.get("observe", "all") for hp in resolved.values()] == ["all"] + ["reference"] * 4
     for label in ("bc_ppo_shared", "ppo_shared"):
         assert resolved[label]["tracking"]["terminate_distance"] == 0.3

@@ -12,7 +12,7 @@
 # Learned, 3 seeds each; every network but bc_shared_all's reads only each robot's six
 # reference fields (observe: reference, baselines/features.py):
 # - bc_shared_all: BC (60,000 SMC steps with DART noise) reading the whole observation: the
-#   copycat ablation (it copies the robot's own velocity, the previous set-point);
+#   ablation (it also leans on inputs the SMC does not use, docs/baselines.md#the-track-task);
 # - bc (centralized: one network for the team) and bc_shared (one network per robot row, the
 #   SMC being a per-robot law): the same demonstrations, tiers_track_bc.yml;
 # - bc_ppo_shared: that clone, a 150,000-robot-step critic warm-up, then PPO with the track

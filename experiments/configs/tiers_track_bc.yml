@@ -1,7 +1,7 @@
 # BC for experiments/configs/tiers_track.yaml: baselines/hyperparams/bc.yml's track entry with
 # the network reading only each robot's six reference fields (observe: reference,
 # baselines/features.py), the inputs of the sliding-mode controller it clones. The rows without
-# this file (bc_shared_all) read the whole observation, and copy the robot's own velocity.
+# this file (bc_shared_all) read the whole observation, and lean on inputs the SMC does not use.
 track:
   observe: reference
   n_envs: 1

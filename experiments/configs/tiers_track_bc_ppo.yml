@@ -1,6 +1,6 @@
 # BC -> PPO for experiments/configs/tiers_track.yaml: baselines/hyperparams/bc_ppo.yml's track
 # entry with the network reading only each robot's six reference fields (observe: reference,
-# baselines/features.py: the clone does not copy the robot's own velocity), 8 batched training
+# baselines/features.py: the inputs of the SMC it clones), 8 batched training
 # games, 60,000 SMC demonstration steps, a 50,000-step critic warm-up (the actor frozen as
 # cloned), evaluations every 100,000 steps on 10 held-out episodes, and the track task's
 # training options: a per-robot tracking bonus exp(-(e / 0.05 m)^2) that outweighs the position
