@@ -7,8 +7,8 @@ and the reference speeds), and none of the base env's 71 entries.
 
 Why: a clone that reads the whole observation also leans on inputs the SMC does not use (its
 own velocity, the object, the other robots: shuffling any of these groups across the
-demonstration states raises its label error by 30-55 %), which change in closed loop in ways
-the demonstrations did not show (causal confusion, de Haan et al. 2019). On the ``track`` task
+demonstration states raises its label error by 30-55 %), inputs that can drift in closed loop
+away from what the demonstrations showed (causal confusion, de Haan et al. 2019). On the ``track`` task
 its median episode was 18 mm off the references where the SMC's is 3 mm, and a robot that
 collided could lose its reference for good. Fitted on the same demonstrations and reading only
 these six fields, the clone's median episode is 9 mm off, and 3.5 mm after PPO fine-tuning
