@@ -268,9 +268,16 @@ def vecnormalize_path(model_path: os.PathLike) -> pathlib.Path:
     return model_path.with_name(model_path.stem + VECNORMALIZE_SUFFIX)
 
 
-def check_choices(algo: str, task: str, wrapper: str) -> None:
-    """``ConfigError`` naming the first of algo, task, wrapper that is not a known choice."""
-    for flag, value, choices in (("--algo", algo, ALGOS), ("--task", task, TASKS), ("--wrapper", wrapper, WRAPPERS)):
+def check_choices(algo: str, task: str, wrapper: str, randomization: str | None = None) -> None:
+    """``ConfigError`` naming the first of algo, task, wrapper and (unless None) randomization
+    (a preset name of ``envs.transport.randomization.RANDOMIZATION_PRESETS``) that is not a
+    known choice."""
+    from envs.transport.randomization import RANDOMIZATION_PRESETS
+
+    checks = [("--algo", algo, ALGOS), ("--task", task, TASKS), ("--wrapper", wrapper, WRAPPERS)]
+    if randomization is not None:
+        checks.append(("--randomization", randomization, tuple(RANDOMIZATION_PRESETS)))
+    for flag, value, choices in checks:
         if value not in choices:
             raise ConfigError(f"{flag} must be one of {', '.join(choices)}, got {value!r}")
 
@@ -306,7 +313,7 @@ class TrainConfig:
     #domain-randomization), or None (off; config.yml then has no such key, as before)."""
 
     def __post_init__(self) -> None:
-        check_choices(self.algo, self.task, self.wrapper)
+        check_choices(self.algo, self.task, self.wrapper, self.randomization)
         if self.algo in OFF_POLICY and self.wrapper != "central":
             raise ConfigError(f"--algo {self.algo} runs on the centralized wrapper only (--wrapper central)")
         if self.action_mode not in ACTION_MODES:
@@ -323,12 +330,6 @@ class TrainConfig:
         object.__setattr__(self, "scenario", spec.spec)
         if self.demos is not None and self.algo not in ("bc", "bc_ppo"):
             raise ConfigError(f"--demos is for bc and bc_ppo, not {self.algo}")
-        if self.randomization is not None:
-            from envs.transport.randomization import RANDOMIZATION_PRESETS
-
-            if self.randomization not in RANDOMIZATION_PRESETS:
-                raise ConfigError(f"--randomization must be one of {', '.join(RANDOMIZATION_PRESETS)}, "
-                                  f"got {self.randomization!r}")
         if "normalize" in self.hyperparams:  # resolved, so that config.yml says every setting
             try:
                 normalize = normalize_kwargs(self.algo, self.hyperparams)
@@ -754,7 +755,7 @@ def main(argv=None) -> int:
                 raise ConfigError(f"--out {str(args.out)!r} already holds a run: use --resume {args.out} or another folder")
             if args.demos is not None and not pathlib.Path(args.demos).is_file():
                 raise ConfigError(f"--demos {args.demos!r} is not a file")
-            check_choices(args.algo, args.task, args.wrapper)  # before the hyperparameter file is read
+            check_choices(args.algo, args.task, args.wrapper, args.randomization)  # before the hyperparameter file is read
             hp = load_hyperparams(args.algo, args.task, args.wrapper, args.hyperparams)
             if args.n_envs is not None:
                 hp["n_envs"] = parse_n_envs(args.n_envs)

@@ -352,9 +352,10 @@ def test_shipped_configs_are_valid():
     resolved = {p.label: load_hyperparams(p.name, "track", p.wrapper, p.hyperparams) for p in track.policies[2:]}
     # the ablation reads the whole observation, every other network the reference fields
     assert [hp.get("observe", "all") for hp in resolved.values()] == ["all"] + ["reference"] * 4
+    policies = {p.label: p for p in track.policies}
     for label in ("bc_ppo_shared", "ppo_shared"):
         assert resolved[label]["tracking"]["terminate_distance"] == 0.3
-        assert track.policies[[p.label for p in track.policies].index(label)].budget("random") == 1_500_000
+        assert policies[label].budget("random") == 1_500_000
     assert resolved["bc_ppo_shared"]["critic_warmup"] == 3 * 50000
     dr = runner.load_config(REPO / "experiments" / "configs" / "tiers_track_dr.yaml")
     assert dr.randomization == "default" and dr.action_mode == "velocity" and dr.tasks == ("track",)
