@@ -229,16 +229,25 @@ def _timing_lines(run_dir: pathlib.Path) -> list[str]:
     return lines
 
 
-def _machine() -> str:
+def cpu_name() -> str:
+    """The CPU's model name (``/proc/cpuinfo``; elsewhere ``platform``'s processor or machine),
+    as the report's machine line gives it. Results are bit for bit the same on the same kind of
+    CPU; on another kind they can differ in the last bits (measured: Intel Xeon against AMD EPYC;
+    the likely cause, not pinned down, is that numpy and OpenBLAS choose their kernels by the
+    CPU's instruction set), which a long contact-rich episode can amplify
+    (docs/results.md#determinism-across-cpus)."""
     cpu = platform.processor() or platform.machine()
     try:
         for line in pathlib.Path("/proc/cpuinfo").read_text().splitlines():
             if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
+                return line.split(":", 1)[1].strip()
     except OSError:
         pass
-    return f"{cpu}, {os.cpu_count()} CPUs, {platform.system()} {platform.release()}, Python {platform.python_version()}"
+    return cpu
+
+
+def _machine() -> str:
+    return f"{cpu_name()}, {os.cpu_count()} CPUs, {platform.system()} {platform.release()}, Python {platform.python_version()}"
 
 
 def _versions() -> str:

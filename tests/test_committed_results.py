@@ -5,9 +5,11 @@ The cheap deterministic rows are re-run through ``experiments.evaluate.evaluate`
 field with the committed JSONs: the expert on the paper runs (torque and velocity mode), the
 expert on the first random scenarios, on the first of the wider generator's (``random_wide``)
 and of the never-developed-on seeds 1000-1099, and the random policy on paper_convex seeds 0-9
-and on the first random scenarios. Every number compared is a simulation result, exact to the last bit
-(episode lengths, times [s], distances [m], tracking errors [m], collision and re-plan counts);
-only ``mean_control_ms`` (wall clock) is left out. A change to the physics, the scenarios, the
+and on the first random scenarios. Every number compared is a simulation result (episode
+lengths, times [s], distances [m], tracking errors [m], collision and re-plan counts): counts,
+flags and names exactly, floats to the last bit on the kind of CPU that wrote the files
+(``WRITTEN_ON``) and to a relative 1e-6 on another (``OTHER_CPU_RTOL``); only
+``mean_control_ms`` (wall clock) is left out. A change to the physics, the scenarios, the
 planner, the expert or the random policy's draws fails here; a change that is meant to alter
 them regenerates the files with their recorded commands (docs/results.md).
 
@@ -19,11 +21,13 @@ the same seed: that lets the test re-run a prefix of a 100-episode file.
 from __future__ import annotations
 
 import json
+import math
 import pathlib
 
 import pytest
 
 from experiments.evaluate import evaluate
+from experiments.report import cpu_name
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "docs" / "results"
@@ -37,6 +41,24 @@ NEWER_FIELDS = ("initial_goal_distance_m", "goal_distance_covered")
 """Compared exactly where the committed file has them (the 100-episode expert files predate them)."""
 
 
+WRITTEN_ON = "Intel(R) Xeon(R) Processor"
+"""The CPU every JSON compared here was written on (docs/results.md's machine). On that kind of
+CPU the re-run must match to the last bit."""
+
+OTHER_CPU_RTOL = 1e-6
+"""Elsewhere floats agree to this relative tolerance, counts and flags exactly: on another kind
+of CPU (an AMD EPYC, measured) the same code differs in the last bits, and the expert's
+closed loop keeps that small (up to 3e-9 relative on these episodes;
+docs/results.md#determinism-across-cpus). A change to the physics, the planner or the
+controllers moves them by far more."""
+
+
+def _same(new, old) -> bool:
+    if isinstance(new, float) and isinstance(old, float) and cpu_name() != WRITTEN_ON:
+        return math.isclose(new, old, rel_tol=OTHER_CPU_RTOL, abs_tol=0.0)
+    return new == old
+
+
 def _committed(relpath: str) -> dict:
     with open(RESULTS / relpath) as f:
         return json.load(f)
@@ -47,7 +69,7 @@ def _assert_same_episodes(fresh: list[dict], committed: list[dict], what: str) -
     assert len(committed) >= len(fresh), f"{what}: the committed file has only {len(committed)} episodes"
     for i, (new, old) in enumerate(zip(fresh, committed)):
         fields = EPISODE_FIELDS + tuple(k for k in NEWER_FIELDS if k in old)
-        diffs = {k: (old.get(k), new.get(k)) for k in fields if new.get(k) != old.get(k)}
+        diffs = {k: (old.get(k), new.get(k)) for k in fields if not _same(new.get(k), old.get(k))}
         assert not diffs, f"{what}, episode {i} (seed {old.get('seed')}): committed -> now {diffs}"
 
 
@@ -106,7 +128,7 @@ def test_the_random_policy_on_paper_convex_seeds_0_to_9_reproduces():
     _assert_same_episodes(fresh["per_episode"], committed["per_episode"], "random_paper_convex_torque.json")
     assert len(fresh["per_episode"]) == len(committed["per_episode"]) == 10
     for key in ("success_rate", "mean_episode_time_s", "collisions", "mean_goal_distance_covered"):
-        assert fresh[key] == committed[key], key
+        assert _same(fresh[key], committed[key]), key
     _assert_same_episodes(fresh["per_episode"][:2],
                           _committed("full_fixed/evals/random-paper_convex.json")["per_episode"],
                           "full_fixed random-paper_convex")

@@ -342,6 +342,13 @@ def test_shipped_configs_are_valid():
     assert ("ppo", "random") in trained and ("ppo_shared", "push") in trained and ("bc", "push_turn") not in trained
     assert len([u for u in tiers.units() if u.kind == "train"]) == 21 and tiers.training_seeds == (0, 1, 2)
     assert all(p.budget("push") >= 2_000_000 for p in tiers.policies if p.name in ("ppo", "bc_ppo"))
+    # tiers_push_bc re-runs tiers.yaml's push-tier imitation units: the same policies and units
+    push_bc = runner.load_config(REPO / "experiments" / "configs" / "tiers_push_bc.yaml")
+    same = {p.label: p for p in tiers.policies}
+    assert all(same[p.label] == p for p in push_bc.policies) and push_bc.scenarios == tiers.scenarios[:1]
+    assert (push_bc.action_mode, push_bc.tasks, push_bc.training_seeds) == (tiers.action_mode, tiers.tasks, (0, 1, 2))
+    assert {u.id for u in push_bc.units() if u.kind == "train"} == {
+        u.id for u in tiers.units() if u.kind == "train" and u.policy.label in ("bc", "bc_ppo")}
     track = runner.load_config(REPO / "experiments" / "configs" / "tiers_track.yaml")
     assert track.tasks == ("track",) and track.action_mode == "velocity" and track.training_seeds == (0, 1, 2)
     assert [s.label for s in track.scenarios] == ["random"] and track.scenarios[0].seeds == tuple(range(20))

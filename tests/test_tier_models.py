@@ -1,27 +1,84 @@
 """The committed best model of each task tier (docs/results/tiers/<tier>/<policy>/) loads through
 the evaluation command and replays its committed episodes, and the committed tiers runs are
 complete (a row per tier and policy): docs/results/tiers/ (push, push_turn, approach and the
-full task) and docs/results/tiers_track/ (the track tier: the track task on random scenarios)."""
+full task), docs/results/tiers_push_bc/ (the push tier's BC and BC -> PPO rows re-trained on the
+current expert; they supersede the tiers run's) and docs/results/tiers_track/ (the track tier:
+the track task on random scenarios)."""
 
 from __future__ import annotations
 
 import csv
 import json
 import pathlib
+import re
 
 import pytest
 
+from envs.transport.families import DEFAULT_MAX_CYCLES
 from experiments import evaluate
+from experiments.report import cpu_name
 
 RESULTS = pathlib.Path(__file__).resolve().parents[1] / "docs" / "results"
 TIERS = RESULTS / "tiers"
 PICKED = json.loads((TIERS / "models.json").read_text())
 
 
+def _summary(run: str) -> list[dict]:
+    return json.loads((RESULTS / run / "summary.json").read_text())
+
+
 def tier_rows() -> list[tuple[str, dict]]:
-    """(tier, summary row) of both runs; a track-task row is the track tier's."""
-    rows = json.loads((TIERS / "summary.json").read_text()) + json.loads((RESULTS / "tiers_track" / "summary.json").read_text())
+    """(tier, summary row) of the committed runs; a track-task row is the track tier's. The
+    learned rows of tiers_push_bc replace the tiers run's rows of the same tier and policy."""
+    redone = [row for row in _summary("tiers_push_bc") if row["training_steps"] is not None]
+    replaced = {(row["scenario"], row["policy"]) for row in redone}
+    kept = [row for row in _summary("tiers") if (row["scenario"], row["policy"]) not in replaced]
+    rows = kept + redone + _summary("tiers_track")
     return [("track" if row["task"] == "track" else row["scenario"], row) for row in rows]
+
+
+def _cpu(run: str) -> str:
+    """The CPU the run's REPORT.md was written on (its machine line)."""
+    (cpu,) = re.findall(r"^\* Machine: (.*), \d+ CPUs, ", (RESULTS / run / "REPORT.md").read_text(), flags=re.M)
+    return cpu
+
+
+def _written_here(run: str) -> bool:
+    """Whether the run was written on this kind of CPU: only then are its episodes reproducible
+    to the last bit (experiments.report.cpu_name)."""
+    return _cpu(run) == cpu_name()
+
+
+def _episodes(run: str, unit: str) -> list[dict]:
+    """The committed episodes of one unit of a run, by reset seed."""
+    with open(RESULTS / run / "episodes.csv", newline="") as handle:
+        rows = [row for row in csv.DictReader(handle) if row["unit"] == unit]
+    return sorted(rows, key=lambda row: int(row["seed"]))
+
+
+def test_the_push_rerun_supersedes_only_the_imitation_rows_and_its_anchors_reproduce():
+    """tiers_push_bc re-ran the push tier's BC and BC -> PPO units of the tiers run (the same
+    units: names, budgets, seeds) on the current expert. Its expert and full-forward rows are the
+    tiers run's push rows run again with the code of that day: both policies are deterministic,
+    so every episode must agree: its success, steps and collisions, and, when both runs were
+    written on the same kind of CPU, its final goal distance to the last bit. (They were not:
+    tiers on an Intel Xeon, tiers_push_bc on an AMD EPYC, where the distances differ by up to
+    9 mm: docs/results.md#determinism-across-cpus.)"""
+    redone = {row["policy"]: row for row in _summary("tiers_push_bc")}
+    assert set(redone) == {"expert", "forward", "bc", "bc_ppo"}
+    old = {row["policy"]: row for row in _summary("tiers") if row["scenario"] == "push"}
+    for label in ("bc", "bc_ppo"):
+        assert redone[label]["units"] == old[label]["units"] and redone[label]["seeds"] == old[label]["seeds"]
+    for anchor in ("expert", "forward"):
+        (unit,) = redone[anchor]["units"]
+        again, before = _episodes("tiers_push_bc", unit), _episodes("tiers", unit)
+        assert len(again) == len(before) == 100
+        same_cpu = _cpu("tiers") == _cpu("tiers_push_bc")
+        for a, b in zip(again, before):
+            assert [a[k] for k in ("seed", "success", "steps", "collisions")] == [b[k] for k in ("seed", "success", "steps", "collisions")]
+            if same_cpu:
+                assert a["final_goal_distance_m"] == b["final_goal_distance_m"]
+        assert redone[anchor]["success_rate"] == old[anchor]["success_rate"]
 
 
 def test_every_tier_has_one_committed_model_with_its_config():
@@ -41,14 +98,23 @@ def test_every_tier_has_one_committed_model_with_its_config():
 @pytest.mark.slow
 @pytest.mark.parametrize("tier", sorted(PICKED))
 def test_the_committed_model_replays_its_committed_episodes(tier):
+    """Its first two episodes through the evaluation command. On the kind of CPU that wrote the
+    run (_written_here): the same success, steps and final goal distance. On another kind the
+    episodes can part (last-bit differences that a learned policy's closed loop amplifies: on an
+    AMD EPYC the committed approach model fails an episode it solved on the Intel Xeon that wrote
+    it, docs/results.md#determinism-across-cpus), so there it checks only that the model loads
+    and plays both episodes to an end within the tier's step limit."""
     entry = PICKED[tier]
     folder = TIERS / tier / entry["algo"]
-    with open(RESULTS / entry.get("run", "tiers") / "episodes.csv", newline="") as handle:
-        committed = [row for row in csv.DictReader(handle) if row["unit"] == entry["unit"]]
-    committed.sort(key=lambda row: int(row["seed"]))
+    committed = _episodes(entry.get("run", "tiers"), entry["unit"])
     episodes = 2
     result = evaluate.evaluate(entry["algo"], entry.get("scenario", tier), episodes, int(committed[0]["seed"]),
                                action_mode=None, model=folder / "final_model.zip", progress=False)
+    assert [got["seed"] for got in result["per_episode"]] == [int(want["seed"]) for want in committed[:episodes]]
+    if not _written_here(entry.get("run", "tiers")):
+        limit = DEFAULT_MAX_CYCLES[entry.get("scenario", tier)]
+        assert all(1 <= got["steps"] <= limit and isinstance(got["success"], bool) for got in result["per_episode"])
+        return
     for got, want in zip(result["per_episode"], committed[:episodes]):
         assert got["success"] == (want["success"] == "True") and got["steps"] == int(want["steps"])
         assert got["final_goal_distance_m"] == pytest.approx(float(want["final_goal_distance_m"]), abs=1e-9)

@@ -2,7 +2,7 @@ algo: bc_ppo
 task: transport
 scenario: push
 timesteps: 2000000
-seed: 1
+seed: 2
 wrapper: central
 action_mode: torque
 hyperparams:
