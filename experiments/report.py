@@ -233,7 +233,7 @@ def cpu_name() -> str:
     """The CPU's model name (``/proc/cpuinfo``; elsewhere ``platform``'s processor or machine),
     as the report's machine line gives it. Results are bit for bit the same on the same kind of
     CPU; on another kind they can differ in the last bits (measured: Intel Xeon against AMD EPYC;
-    the likely cause, not pinned down, is that numpy and OpenBLAS choose their kernels by the
+    the cause is not pinned down: likely numerical libraries that choose their kernels by the
     CPU's instruction set), which a long contact-rich episode can amplify
     (docs/results.md#determinism-across-cpus)."""
     cpu = platform.processor() or platform.machine()

@@ -10,7 +10,7 @@
 # shared wrapper; for bc the expert steps recorded). Evaluation: 100 held-out scenarios per tier
 # (reset seeds 0-99; 50 for random), never drawn in training (training seeds start at 1,000,000).
 # Wall time on this project's 2-core VM: see docs/results/tiers/REPORT.md's timing and
-# docs/results.md.
+# docs/results.md. The push tier's BC and BC -> PPO units alone: tiers_push_bc.yaml.
 name: tiers
 description: >-
   Task tiers: push, push_turn, approach and the full transport (random), the expert and three

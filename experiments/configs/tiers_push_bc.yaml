@@ -2,9 +2,10 @@
 # BC -> PPO, re-trained on the current expert. Its policies, budgets, hyperparameters, training
 # seeds and evaluation scenarios are tiers.yaml's for the push tier, so its units are the ones a
 # run of tiers.yaml makes (the same names, seeds and settings); the expert and full-forward rows
-# are the anchors, and must agree with tiers.yaml's push rows episode for episode (both are
-# deterministic). docs/results/tiers/ keeps the tiers run, whose BC rows cloned an earlier
-# expert; docs/results.md gives the push rows from this run.
+# are the anchors, and agree with tiers.yaml's push rows episode for episode (both are
+# deterministic: to the last bit on the same kind of CPU, docs/results.md#determinism-across-cpus).
+# docs/results/tiers/ keeps the tiers run, whose BC rows cloned an earlier expert;
+# docs/results.md gives the push rows from this run.
 #
 #   python -m experiments.run experiments/configs/tiers_push_bc.yaml --jobs 2 [--out DIR]
 #
