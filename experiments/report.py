@@ -28,6 +28,7 @@ the files under ``plots/``.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import io
 import json
 import os
@@ -229,13 +230,15 @@ def _timing_lines(run_dir: pathlib.Path) -> list[str]:
     return lines
 
 
+@functools.cache
 def cpu_name() -> str:
     """The CPU's model name (``/proc/cpuinfo``; elsewhere ``platform``'s processor or machine),
     as the report's machine line gives it. Results are bit for bit the same on the same kind of
     CPU; on another kind they can differ in the last bits (measured: Intel Xeon against AMD EPYC;
     the cause is not pinned down: likely numerical libraries that choose their kernels by the
     CPU's instruction set), which a long contact-rich episode can amplify
-    (docs/results.md#determinism-across-cpus)."""
+    (docs/results.md#determinism-across-cpus). Read once per process: the tests ask for it
+    for every float they compare."""
     cpu = platform.processor() or platform.machine()
     try:
         for line in pathlib.Path("/proc/cpuinfo").read_text().splitlines():

@@ -69,13 +69,14 @@ def test_the_push_rerun_supersedes_only_the_imitation_rows_and_its_anchors_repro
     old = {row["policy"]: row for row in _summary("tiers") if row["scenario"] == "push"}
     for label in ("bc", "bc_ppo"):
         assert redone[label]["units"] == old[label]["units"] and redone[label]["seeds"] == old[label]["seeds"]
+    same_cpu = _cpu("tiers") == _cpu("tiers_push_bc")
+    outcome = ("seed", "success", "steps", "collisions")
     for anchor in ("expert", "forward"):
         (unit,) = redone[anchor]["units"]
         again, before = _episodes("tiers_push_bc", unit), _episodes("tiers", unit)
         assert len(again) == len(before) == 100
-        same_cpu = _cpu("tiers") == _cpu("tiers_push_bc")
         for a, b in zip(again, before):
-            assert [a[k] for k in ("seed", "success", "steps", "collisions")] == [b[k] for k in ("seed", "success", "steps", "collisions")]
+            assert [a[k] for k in outcome] == [b[k] for k in outcome]
             if same_cpu:
                 assert a["final_goal_distance_m"] == b["final_goal_distance_m"]
         assert redone[anchor]["success_rate"] == old[anchor]["success_rate"]
@@ -105,14 +106,15 @@ def test_the_committed_model_replays_its_committed_episodes(tier):
     it, docs/results.md#determinism-across-cpus), so there it checks only that the model loads
     and plays both episodes to an end within the tier's step limit."""
     entry = PICKED[tier]
+    run, scenario = entry.get("run", "tiers"), entry.get("scenario", tier)
     folder = TIERS / tier / entry["algo"]
-    committed = _episodes(entry.get("run", "tiers"), entry["unit"])
+    committed = _episodes(run, entry["unit"])
     episodes = 2
-    result = evaluate.evaluate(entry["algo"], entry.get("scenario", tier), episodes, int(committed[0]["seed"]),
+    result = evaluate.evaluate(entry["algo"], scenario, episodes, int(committed[0]["seed"]),
                                action_mode=None, model=folder / "final_model.zip", progress=False)
     assert [got["seed"] for got in result["per_episode"]] == [int(want["seed"]) for want in committed[:episodes]]
-    if not _written_here(entry.get("run", "tiers")):
-        limit = DEFAULT_MAX_CYCLES[entry.get("scenario", tier)]
+    if not _written_here(run):
+        limit = DEFAULT_MAX_CYCLES[scenario]
         assert all(1 <= got["steps"] <= limit and isinstance(got["success"], bool) for got in result["per_episode"])
         return
     for got, want in zip(result["per_episode"], committed[:episodes]):
