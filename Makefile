@@ -3,6 +3,9 @@
 # tests marked slow: trainings, long rollouts, kill-and-resume), and `make demo` (one expert
 # rollout as a GIF).
 # Each creates .venv at the repo root on first use and re-installs only when pyproject.toml changes.
+# --no-compile: pip does not byte-compile every installed module (torch, ray and torchrl hold
+# thousands); Python compiles the ones a run imports on first import. On the 2-core AMD EPYC VM
+# this cut the install from 183 s to 76 s (docs/results.md, "Set-up, the main job and the Ray backend").
 PYTHON ?= python3
 VENV := .venv
 STAMP := $(VENV)/.installed-dev
@@ -15,8 +18,8 @@ export MPLBACKEND ?= Agg
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
-	$(VENV)/bin/python -m pip install --quiet --upgrade pip
-	$(VENV)/bin/python -m pip install --quiet -e '.[dev]'
+	$(VENV)/bin/python -m pip install --quiet --no-compile --upgrade pip
+	$(VENV)/bin/python -m pip install --quiet --no-compile -e '.[dev]'
 	touch $(STAMP)
 
 run: $(STAMP)

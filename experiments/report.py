@@ -235,8 +235,8 @@ def cpu_name() -> str:
     """The CPU's model name (``/proc/cpuinfo``; elsewhere ``platform``'s processor or machine),
     as the report's machine line gives it. Results are bit for bit the same on the same kind of
     CPU; on another kind they can differ in the last bits (measured: Intel Xeon against AMD EPYC;
-    the cause is not pinned down: likely numerical libraries that choose their kernels by the
-    CPU's instruction set), which a long contact-rich episode can amplify
+    the cause is not pinned down: likeliest, numpy's AVX-512 kernels for sin, cos and arctan2,
+    which the AMD CPU lacks), which a long contact-rich episode can amplify
     (docs/results.md#determinism-across-cpus). Read once per process: the tests ask for it
     for every float they compare."""
     cpu = platform.processor() or platform.machine()

@@ -370,6 +370,15 @@ def test_shipped_configs_are_valid():
     assert [p.label for p in sac.policies] == ["expert", "sac"] and sac.scenarios == track.scenarios
     sac_hp = load_hyperparams("sac", "track", "central", sac.policies[1].hyperparams)
     assert sac_hp["observe"] == "reference" and sac_hp["tracking"] == resolved["ppo_shared"]["tracking"]
+    # PPO on the centralized wrapper: ppo_shared's options, and its simulated time (a game step
+    # is three robot-steps)
+    central = runner.load_config(REPO / "experiments" / "configs" / "tiers_track_central.yaml")
+    assert [p.label for p in central.policies] == ["expert", "ppo"] and central.policies[1].wrapper == "central"
+    assert (central.scenarios, central.tasks, central.action_mode, central.training_seeds) == (
+        track.scenarios, track.tasks, track.action_mode, track.training_seeds)
+    central_hp = load_hyperparams("ppo", "track", "central", central.policies[1].hyperparams)
+    assert central_hp["observe"] == "reference" and central_hp["tracking"] == resolved["ppo_shared"]["tracking"]
+    assert 3 * central.policies[1].budget("random") == policies["ppo_shared"].budget("random")
     full = runner.load_config(REPO / "experiments" / "configs" / "full.yaml")
     labels = {p.label: p for p in full.policies}
     assert set(labels) == {"expert", "random", "ppo", "ppo_shared", "sac", "td3", "bc", "bc_ppo"}
