@@ -91,6 +91,27 @@ def test_crossing_robots_wait_instead_of_colliding():
     assert min_pair_distance(rows0) < 2 * R
 
 
+def test_positions_are_sample_s_positions_to_the_last_bit():
+    """RobotReference.positions (the approach's vectorized collision-check sampling) gives
+    sample(t)[:2] for every t, bit for bit: before the start, inside every piece (hold, rotate,
+    drive on its ramp, cruise and braking parts, triangular profiles of short legs, and a leg
+    shorter than the 1e-9 m the reference skips), at the piece boundaries and past the end."""
+    rng = np.random.default_rng(20261222)
+    for _ in range(40):
+        points = np.cumsum(rng.uniform(-1.0, 1.0, (int(rng.integers(2, 7)), 2)) * rng.choice([0.01, 1.0, 3.0]), axis=0)
+        if rng.random() < 0.3:
+            points = np.insert(points, 1, points[0] + 1e-12, axis=0)
+        ref = unicycle_reference(points, rng.uniform(-math.pi, math.pi), rng.uniform(-math.pi, math.pi), V_MAX, W_MAX,
+                                 delay=float(rng.choice([0.0, rng.uniform(0.0, 5.0)])))
+        boundaries = [t for p in ref.pieces for t in (p.t0, p.t0 + p.duration)]
+        times = np.concatenate([[-1.0, 0.0, ref.duration + 3.0], boundaries, np.arange(0.0, ref.duration + 1.0, 0.02),
+                                rng.uniform(0.0, ref.duration, 200)])
+        want = np.array([ref.sample(float(t))[:2] for t in times])
+        got = ref.positions(times)
+        assert got.shape == want.shape and np.array_equal(got, want)
+        assert {p.kind for p in ref.pieces} >= {"drive", "hold"}
+
+
 def check_transport_rates(ref, goal):
     """The invariants of check_transport that hold on any path (speed caps, strictly forward,
     no jumps, the object ends at the goal); returns the samples."""

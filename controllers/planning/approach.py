@@ -167,6 +167,41 @@ class RobotReference:
         return np.array([piece.x + s * math.cos(piece.theta), piece.y + s * math.sin(piece.theta), piece.theta,
                          rate, 0.0, acc])
 
+    def positions(self, times: np.ndarray) -> np.ndarray:
+        """(N, 2) positions ``(x, y)`` [m] at the N times ``times`` [s]: ``sample(t)[:2]`` for
+        each, to the last bit (the same floating-point operations, vectorized per piece; the
+        approach planner's collision check samples thousands of times per robot)."""
+        times = np.asarray(times, dtype=float).reshape(-1)
+        starts = np.array([p.t0 for p in self.pieces])
+        index = np.maximum(np.searchsorted(starts, times, side="right") - 1, 0)  # sample's piece
+        out = np.empty((times.size, 2))
+        for k, piece in enumerate(self.pieces):
+            rows = index == k
+            if not rows.any():
+                continue
+            if piece.kind != "drive":  # hold and rotate stay at the piece's start
+                out[rows] = (piece.x, piece.y)
+                continue
+            tau = np.minimum(np.maximum(times[rows] - piece.t0, 0.0), piece.duration)
+            s = _trapezoid_position(abs(piece.amount), piece.peak, piece.rate_accel, tau)
+            out[rows, 0] = piece.x + s * math.cos(piece.theta)
+            out[rows, 1] = piece.y + s * math.sin(piece.theta)
+        return out
+
+
+def _trapezoid_position(distance: float, peak: float, accel: float, t: np.ndarray) -> np.ndarray:
+    """``timing.trapezoid(distance, peak, accel, t)[0]`` for an array of times ``t`` [s], with
+    the same operations in the same order (so the same bits); ``distance`` > 0."""
+    top = min(peak, math.sqrt(distance * accel))
+    ramp = top / accel
+    cruise = distance / top - ramp
+    duration = 2.0 * ramp + cruise
+    t = np.minimum(np.maximum(t, 0.0), duration)
+    left = duration - t
+    return np.where(t < ramp, 0.5 * accel * t * t,
+                    np.where(t <= ramp + cruise, 0.5 * accel * ramp * ramp + top * (t - ramp),
+                             distance - 0.5 * accel * left * left))
+
 
 def unicycle_reference(path: np.ndarray, theta0: float, final_heading: float, v_max: float, omega_max: float,
                        delay: float = 0.0, params: ApproachParams = DEFAULT_APPROACH) -> RobotReference:
@@ -266,10 +301,6 @@ def _approach_path(start: np.ndarray, goal: np.ndarray, body, obstacles: Sequenc
     return search(fallback, start, goal).path
 
 
-def _positions(ref: RobotReference, times: np.ndarray) -> np.ndarray:
-    return np.array([ref.sample(float(t))[:2] for t in times])
-
-
 def plan_approach(starts: np.ndarray, goals: np.ndarray, final_heading: Sequence[float] | float,
                   object_vertices: Sequence[Sequence[float]], obstacles: Sequence[PlannerObstacle],
                   arena: Sequence[float], robot_radius: float, v_max: float, omega_max: float,
@@ -325,8 +356,8 @@ def plan_approach(starts: np.ndarray, goals: np.ndarray, final_heading: Sequence
                 ref0 = unicycle_reference(path, starts[i, 2], headings[i], v_max, omega_max, 0.0, params)
                 max_wait = int(math.ceil(horizon / params.wait_step)) + 1
                 times = np.arange(0.0, horizon + ref0.duration + (max_wait + 1) * params.wait_step, params.check_dt)
-                mine0 = _positions(ref0, times)
-                others = [_positions(refs[j], times) for j in earlier]
+                mine0 = ref0.positions(times)
+                others = [refs[j].positions(times) for j in earlier]
                 for n_wait in range(max_wait + 1):
                     shift = n_wait * step
                     mine = np.concatenate([np.repeat(mine0[:1], shift, axis=0), mine0[: len(times) - shift]])
