@@ -30,6 +30,8 @@ def measure(algo: str, wrapper: str, task: str, steps: int, scenario: str, n_env
     import numpy as np
     import torch
 
+    from stable_baselines3.common.logger import Logger
+
     from baselines.train import TrainConfig, _new_model, load_hyperparams, make_vec_env
 
     torch.set_num_threads(1)
@@ -43,6 +45,7 @@ def measure(algo: str, wrapper: str, task: str, steps: int, scenario: str, n_env
     env.reset()
     env.step(np.array([env.action_space.sample() for _ in range(env.num_envs)]))  # numba compiles on first use: not timed
     model = _new_model(cfg, hp, env)
+    model.set_logger(Logger(None, []))  # no output (SB3's default makes an empty temporary folder per run)
     tic = time.perf_counter()
     model.learn(total_timesteps=steps)
     seconds = time.perf_counter() - tic

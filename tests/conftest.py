@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import os
 
+import pytest
+
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
 os.environ.setdefault("MPLBACKEND", "Agg")
@@ -11,6 +13,14 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 from envs.transport.env import ACTION_MODES  # noqa: F401  (re-exported for the tests)
 
 BUILTIN_SCENARIOS = ("paper_convex", "paper_concave", "random")
+
+
+@pytest.fixture(autouse=True, scope="session")
+def _sb3_default_log_folder(tmp_path_factory):
+    """An SB3 model that learns without a logger of its own makes a folder for its default
+    logger, ``$SB3_LOGDIR`` or a new ``SB3-<date>`` one in the system's temporary folder per
+    call: the tests' go under pytest's temporary folder instead."""
+    os.environ["SB3_LOGDIR"] = str(tmp_path_factory.mktemp("sb3_logs"))
 
 
 def open_scenario(**overrides) -> dict:
