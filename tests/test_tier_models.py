@@ -2,8 +2,8 @@
 the evaluation command and replays its committed episodes, and the committed tiers runs are
 complete (a row per tier and policy): docs/results/tiers/ (push, push_turn, approach and the
 full task), docs/results/tiers_push_bc/ (the push tier's BC and BC -> PPO rows re-trained on the
-current expert; they supersede the tiers run's) and docs/results/tiers_track/ (the track tier:
-the track task on random scenarios)."""
+current expert; they supersede the tiers run's) and the track tier's runs (the track task on
+random scenarios): docs/results/tiers_track/, tiers_track_sac/ and tiers_track_central/."""
 
 from __future__ import annotations
 
@@ -27,13 +27,20 @@ def _summary(run: str) -> list[dict]:
     return json.loads((RESULTS / run / "summary.json").read_text())
 
 
+TRACK_RUNS = ("tiers_track", "tiers_track_sac", "tiers_track_central")
+"""The nominal track tier's runs: the main one, and SAC and PPO on the centralized wrapper, each
+run on its own with the SMC anchor."""
+
+
 def tier_rows() -> list[tuple[str, dict]]:
-    """(tier, summary row) of the committed runs; a track-task row is the track tier's. The
-    learned rows of tiers_push_bc replace the tiers run's rows of the same tier and policy."""
+    """(tier, summary row) of the committed runs; a track-task row is the track tier's (the
+    learned rows of every run of TRACK_RUNS). The learned rows of tiers_push_bc replace the
+    tiers run's rows of the same tier and policy."""
     redone = [row for row in _summary("tiers_push_bc") if row["training_steps"] is not None]
     replaced = {(row["scenario"], row["policy"]) for row in redone}
     kept = [row for row in _summary("tiers") if (row["scenario"], row["policy"]) not in replaced]
-    rows = kept + redone + _summary("tiers_track")
+    extra_track = [row for run in TRACK_RUNS[1:] for row in _summary(run) if row["training_steps"] is not None]
+    rows = kept + redone + _summary("tiers_track") + extra_track
     return [("track" if row["task"] == "track" else row["scenario"], row) for row in rows]
 
 
@@ -56,30 +63,57 @@ def _episodes(run: str, unit: str) -> list[dict]:
     return sorted(rows, key=lambda row: int(row["seed"]))
 
 
+def assert_anchors_reproduce(run: str, base: str, anchors: tuple[str, ...], episodes: int) -> None:
+    """The deterministic anchors of ``run`` are ``base``'s, run again: every episode agrees in
+    its success and collisions. When both runs were written on the same kind of CPU it agrees to
+    the last bit (its steps and final goal distance); across kinds (the Intel Xeon and the AMD
+    EPYC VMs: docs/results.md#determinism-across-cpus) the last-bit differences can move the
+    step at which the object comes within the goal tolerance, so the steps agree to within
+    ``CROSS_CPU_STEPS``."""
+    again_rows = {row["policy"]: row for row in _summary(run)}
+    before_rows = {row["policy"]: row for row in _summary(base) if row["scenario"] == again_rows[anchors[0]]["scenario"]}
+    same_cpu = _cpu(base) == _cpu(run)
+    outcome = ("seed", "success", "collisions")
+    for anchor in anchors:
+        (unit,) = again_rows[anchor]["units"]
+        again, before = _episodes(run, unit), _episodes(base, unit)
+        assert len(again) == len(before) == episodes
+        for a, b in zip(again, before):
+            assert [a[k] for k in outcome] == [b[k] for k in outcome], (run, unit, a["seed"])
+            if same_cpu:
+                assert (a["steps"], a["final_goal_distance_m"]) == (b["steps"], b["final_goal_distance_m"])
+            else:
+                assert abs(int(a["steps"]) - int(b["steps"])) <= CROSS_CPU_STEPS * int(b["steps"]), (run, unit, a["seed"])
+        assert again_rows[anchor]["success_rate"] == before_rows[anchor]["success_rate"]
+
+
+CROSS_CPU_STEPS = 0.01
+"""Relative difference allowed between the step counts of one deterministic episode run on two
+kinds of CPU. Seen: none on the push anchors' 200 episodes; on the SMC's 20 track-tier episodes,
+1118 against 1119 and 1229 against 1225 steps (0.33 %)."""
+
+
 def test_the_push_rerun_supersedes_only_the_imitation_rows_and_its_anchors_reproduce():
     """tiers_push_bc re-ran the push tier's BC and BC -> PPO units of the tiers run (the same
     units: names, budgets, seeds) on the current expert. Its expert and full-forward rows are the
-    tiers run's push rows run again with the code of that day: both policies are deterministic,
-    so every episode must agree: its success, steps and collisions, and, when both runs were
-    written on the same kind of CPU, its final goal distance to the last bit. (They were not:
-    tiers on an Intel Xeon, tiers_push_bc on an AMD EPYC, where the distances differ by up to
-    9 mm: docs/results.md#determinism-across-cpus.)"""
+    tiers run's push rows run again with the code of that day (tiers on an Intel Xeon,
+    tiers_push_bc on an AMD EPYC, where the final distances differ by up to 9 mm)."""
     redone = {row["policy"]: row for row in _summary("tiers_push_bc")}
     assert set(redone) == {"expert", "forward", "bc", "bc_ppo"}
     old = {row["policy"]: row for row in _summary("tiers") if row["scenario"] == "push"}
     for label in ("bc", "bc_ppo"):
         assert redone[label]["units"] == old[label]["units"] and redone[label]["seeds"] == old[label]["seeds"]
-    same_cpu = _cpu("tiers") == _cpu("tiers_push_bc")
-    outcome = ("seed", "success", "steps", "collisions")
-    for anchor in ("expert", "forward"):
-        (unit,) = redone[anchor]["units"]
-        again, before = _episodes("tiers_push_bc", unit), _episodes("tiers", unit)
-        assert len(again) == len(before) == 100
-        for a, b in zip(again, before):
-            assert [a[k] for k in outcome] == [b[k] for k in outcome]
-            if same_cpu:
-                assert a["final_goal_distance_m"] == b["final_goal_distance_m"]
-        assert redone[anchor]["success_rate"] == old[anchor]["success_rate"]
+    assert_anchors_reproduce("tiers_push_bc", "tiers", ("expert", "forward"), 100)
+
+
+def test_the_separate_track_runs_share_the_track_tier_s_scenarios_and_smc_anchor():
+    """The SAC and centralized-PPO track runs evaluate on the track tier's 20 scenarios, and
+    their SMC rows are the track tier's, episode by episode."""
+    for run in TRACK_RUNS[1:]:
+        rows = _summary(run)
+        assert {(row["scenario"], row["task"]) for row in rows} == {("random", "track")}
+        assert [row["policy"] for row in rows if row["training_steps"] is None] == ["expert"]
+        assert_anchors_reproduce(run, "tiers_track", ("expert",), 20)
 
 
 def test_every_tier_has_one_committed_model_with_its_config():
