@@ -9,6 +9,11 @@ refinement. A second block uses maps without the narrow-gap filter (``min_gap = 
     .venv/bin/python -m benchmarks.bench_planning --maps 100 --seed 0
     .venv/bin/python -m benchmarks.bench_planning --maps 0 --plot docs/planning_example.png
     .venv/bin/python -m benchmarks.bench_planning --maps 0 --scenarios 100 --seed 0
+    .venv/bin/python -m benchmarks.bench_planning --maps 0 --track-resets 40 --seed 1000
+
+``--track-resets N`` times N resets of the ``track`` task (random scenarios, reset seeds from
+``--seed``, velocity mode, the track tier's training options), each the expert's first plan of
+a new scenario: the planning that every early end of a track training episode pays for.
 """
 
 from __future__ import annotations
@@ -163,6 +168,27 @@ def plot(path: str, seed: int) -> None:
     fig.savefig(path, dpi=70)
 
 
+def track_resets(n_resets: int, seed: int) -> None:
+    """Seconds per ``reset`` of the track task's ParallelEnv on random scenarios ``seed`` ..
+    ``seed + n_resets - 1``, with the training options of tiers_track_ppo.yml; one reset before,
+    not timed (numba's kernel compiles on first use)."""
+    from baselines.tasks import make_parallel
+    from baselines.tracking import TrackingWeights
+
+    options = TrackingWeights(bonus=1.0, scale=0.05, terminate_distance=0.3, reference_hold=0.1)
+    env = make_parallel("track", scenario="random", action_mode="velocity", tracking=options)
+    env.reset(seed=seed + n_resets)
+    times = []
+    for k in range(n_resets):
+        t0 = time.perf_counter()
+        env.reset(seed=seed + k)
+        times.append(time.perf_counter() - t0)
+    env.close()
+    print(f"track task resets (random scenarios {seed}-{seed + n_resets - 1}, velocity mode, training options): "
+          f"mean {np.mean(times) * 1e3:.0f} ms, median {np.median(times) * 1e3:.0f} ms, "
+          f"max {np.max(times) * 1e3:.0f} ms per reset")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--maps", type=int, default=100, help="number of random maps")
@@ -170,13 +196,19 @@ def main() -> None:
     parser.add_argument("--resolution", type=float, default=0.05, help="grid cell side [m]")
     parser.add_argument("--scenarios", type=int, default=0, help="also run the whole planning pipeline on this "
                         "many of the env's random scenarios")
+    parser.add_argument("--track-resets", type=int, default=0, help="also time this many resets of the track "
+                        "task (each plans a new random scenario)")
     parser.add_argument("--plot", default=None, help="also draw an example map and the paper formations (PNG path)")
     args = parser.parse_args()
     if args.plot:
         plot(args.plot, args.seed)
-    print(f"machine: {platform.node()} {platform.processor() or platform.machine()}, python {platform.python_version()}")
+    from experiments.report import cpu_name
+
+    print(f"machine: {platform.node()} {cpu_name()}, python {platform.python_version()}")
     if args.scenarios > 0:
         pipeline(args.scenarios, args.seed)
+    if args.track_resets > 0:
+        track_resets(args.track_resets, args.seed)
     if args.maps > 0:
         run(BENCH_MAPS, args.maps, args.seed, args.resolution)
         run(dataclasses.replace(BENCH_MAPS, min_gap=0.0), args.maps, args.seed, args.resolution)
