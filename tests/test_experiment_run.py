@@ -379,6 +379,17 @@ def test_shipped_configs_are_valid():
     central_hp = load_hyperparams("ppo", "track", "central", central.policies[1].hyperparams)
     assert central_hp["observe"] == "reference" and central_hp["tracking"] == resolved["ppo_shared"]["tracking"]
     assert 3 * central.policies[1].budget("random") == policies["ppo_shared"].budget("random")
+    # ppo_shared at the 5M robot-steps: everything else as tiers_track.yaml's row, and the
+    # same hyperparameters but for the training-time evaluations' and checkpoints' spacing
+    long = runner.load_config(REPO / "experiments" / "configs" / "tiers_track_5m.yaml")
+    assert [p.label for p in long.policies] == ["expert", "ppo_shared"] and long.policies[1].budget("random") == 5_000_000
+    assert (long.scenarios, long.tasks, long.action_mode, long.training_seeds) == (
+        track.scenarios, track.tasks, track.action_mode, track.training_seeds)
+    long_hp = load_hyperparams("ppo", "track", "shared", long.policies[1].hyperparams)
+    spacing = ("eval_freq", "checkpoint_freq")
+    assert {k: v for k, v in long_hp.items() if k not in spacing} == {
+        k: v for k, v in resolved["ppo_shared"].items() if k not in spacing}
+    assert long.policies[1].name == policies["ppo_shared"].name and long.policies[1].wrapper == "shared"
     full = runner.load_config(REPO / "experiments" / "configs" / "full.yaml")
     labels = {p.label: p for p in full.policies}
     assert set(labels) == {"expert", "random", "ppo", "ppo_shared", "sac", "td3", "bc", "bc_ppo"}

@@ -3,7 +3,8 @@ the evaluation command and replays its committed episodes, and the committed tie
 complete (a row per tier and policy): docs/results/tiers/ (push, push_turn, approach and the
 full task), docs/results/tiers_push_bc/ (the push tier's BC and BC -> PPO rows re-trained on the
 current expert; they supersede the tiers run's) and the track tier's runs (the track task on
-random scenarios): docs/results/tiers_track/, tiers_track_sac/ and tiers_track_central/."""
+random scenarios): docs/results/tiers_track/, tiers_track_sac/, tiers_track_central/ and
+tiers_track_5m/."""
 
 from __future__ import annotations
 
@@ -27,9 +28,9 @@ def _summary(run: str) -> list[dict]:
     return json.loads((RESULTS / run / "summary.json").read_text())
 
 
-TRACK_RUNS = ("tiers_track", "tiers_track_sac", "tiers_track_central")
-"""The nominal track tier's runs: the main one, and SAC and PPO on the centralized wrapper, each
-run on its own with the SMC anchor."""
+TRACK_RUNS = ("tiers_track", "tiers_track_sac", "tiers_track_central", "tiers_track_5m")
+"""The nominal track tier's runs: the main one, and SAC and PPO on the centralized wrapper and
+PPO on the shared one at 5M robot-steps, each run on its own with the SMC anchor."""
 
 
 def tier_rows() -> list[tuple[str, dict]]:
@@ -107,8 +108,8 @@ def test_the_push_rerun_supersedes_only_the_imitation_rows_and_its_anchors_repro
 
 
 def test_the_separate_track_runs_share_the_track_tier_s_scenarios_and_smc_anchor():
-    """The SAC and centralized-PPO track runs evaluate on the track tier's 20 scenarios, and
-    their SMC rows are the track tier's, episode by episode."""
+    """The SAC, centralized-PPO and 5M-robot-step track runs evaluate on the track tier's 20
+    scenarios, and their SMC rows are the track tier's, episode by episode."""
     for run in TRACK_RUNS[1:]:
         rows = _summary(run)
         assert {(row["scenario"], row["task"]) for row in rows} == {("random", "track")}
@@ -125,9 +126,11 @@ def test_every_tier_has_one_committed_model_with_its_config():
         assert [p.name for p in folders] == [entry["algo"]]  # exactly one policy folder, named as --policy takes it
         assert {"final_model.zip", "config.yml", "training.json"} <= {p.name for p in folders[0].iterdir()}
         # the model is the best learned row's: no learned row of the tier has a higher success rate
+        # (its row found by run and unit: two track runs both have a ppo_shared row)
         learned = [row for name, row in summary if name == tier and row["training_steps"] is not None]
         best = max(row["success_rate"] for row in learned)
-        assert [row for row in learned if row["policy"] == entry["policy"]][0]["success_rate"] == best
+        (picked,) = [row for row in _summary(entry.get("run", "tiers")) if entry["unit"] in row["units"]]
+        assert picked["policy"] == entry["policy"] and picked["success_rate"] == best
 
 
 @pytest.mark.slow
