@@ -173,9 +173,9 @@ def track_resets(n_resets: int, seed: int) -> None:
     ``seed + n_resets - 1``, with the training options of tiers_track_ppo.yml; one reset before,
     not timed (numba's kernel compiles on first use)."""
     from baselines.tasks import make_parallel
-    from baselines.tracking import TrackingWeights
+    from baselines.train import load_hyperparams, tracking_weights
 
-    options = TrackingWeights(bonus=1.0, scale=0.05, terminate_distance=0.3, reference_hold=0.1)
+    options = tracking_weights(load_hyperparams("ppo", "track", "shared", "experiments/configs/tiers_track_ppo.yml"))
     env = make_parallel("track", scenario="random", action_mode="velocity", tracking=options)
     env.reset(seed=seed + n_resets)
     times = []

@@ -34,7 +34,7 @@ from envs.transport.scenario import CircleObstacle
 
 from .geometry import FreeSpace, PlannerObstacle
 from .theta_star import NoPathError, search
-from .timing import trapezoid
+from .timing import trapezoid, trapezoid_positions
 
 
 @dataclasses.dataclass(frozen=True)
@@ -183,24 +183,10 @@ class RobotReference:
                 out[rows] = (piece.x, piece.y)
                 continue
             tau = np.minimum(np.maximum(times[rows] - piece.t0, 0.0), piece.duration)
-            s = _trapezoid_position(abs(piece.amount), piece.peak, piece.rate_accel, tau)
+            s = trapezoid_positions(abs(piece.amount), piece.peak, piece.rate_accel, tau)
             out[rows, 0] = piece.x + s * math.cos(piece.theta)
             out[rows, 1] = piece.y + s * math.sin(piece.theta)
         return out
-
-
-def _trapezoid_position(distance: float, peak: float, accel: float, t: np.ndarray) -> np.ndarray:
-    """``timing.trapezoid(distance, peak, accel, t)[0]`` for an array of times ``t`` [s], with
-    the same operations in the same order (so the same bits); ``distance`` > 0."""
-    top = min(peak, math.sqrt(distance * accel))
-    ramp = top / accel
-    cruise = distance / top - ramp
-    duration = 2.0 * ramp + cruise
-    t = np.minimum(np.maximum(t, 0.0), duration)
-    left = duration - t
-    return np.where(t < ramp, 0.5 * accel * t * t,
-                    np.where(t <= ramp + cruise, 0.5 * accel * ramp * ramp + top * (t - ramp),
-                             distance - 0.5 * accel * left * left))
 
 
 def unicycle_reference(path: np.ndarray, theta0: float, final_heading: float, v_max: float, omega_max: float,

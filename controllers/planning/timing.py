@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 
 def trapezoid(distance: float, peak: float, accel: float, t: float = 0.0) -> tuple[float, float, float, float]:
     """Rest-to-rest trapezoidal (or triangular) profile over ``distance`` >= 0.
@@ -26,3 +28,17 @@ def trapezoid(distance: float, peak: float, accel: float, t: float = 0.0) -> tup
         return 0.5 * accel * ramp * ramp + top * (t - ramp), top, 0.0, duration
     left = duration - t
     return distance - 0.5 * accel * left * left, accel * left, -accel, duration
+
+
+def trapezoid_positions(distance: float, peak: float, accel: float, t: np.ndarray) -> np.ndarray:
+    """``trapezoid(distance, peak, accel, t)[0]`` for an array of times ``t``, with the same
+    operations in the same order (so the same bits); ``distance`` > 0."""
+    top = min(peak, math.sqrt(distance * accel))
+    ramp = top / accel
+    cruise = distance / top - ramp
+    duration = 2.0 * ramp + cruise
+    t = np.minimum(np.maximum(t, 0.0), duration)
+    left = duration - t
+    return np.where(t < ramp, 0.5 * accel * t * t,
+                    np.where(t <= ramp + cruise, 0.5 * accel * ramp * ramp + top * (t - ramp),
+                             distance - 0.5 * accel * left * left))
