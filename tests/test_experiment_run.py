@@ -349,6 +349,18 @@ def test_shipped_configs_are_valid():
     assert (push_bc.action_mode, push_bc.tasks, push_bc.training_seeds) == (tiers.action_mode, tiers.tasks, (0, 1, 2))
     assert {u.id for u in push_bc.units() if u.kind == "train"} == {
         u.id for u in tiers.units() if u.kind == "train" and u.policy.label in ("bc", "bc_ppo")}
+    # tiers_turn_approach_2m: tiers.yaml's push_turn and approach PPO units at the push budget,
+    # everything else (scenarios, hyperparameters, seeds, anchors) as tiers.yaml's
+    turn = runner.load_config(REPO / "experiments" / "configs" / "tiers_turn_approach_2m.yaml")
+    assert turn.scenarios == tiers.scenarios[1:3] and [p.label for p in turn.policies] == ["expert", "forward", "ppo"]
+    assert all(same[p.label] == p for p in turn.policies[:2])
+    assert (turn.policies[2].name, turn.policies[2].wrapper, turn.policies[2].hyperparams) == (
+        same["ppo"].name, same["ppo"].wrapper, same["ppo"].hyperparams)
+    assert [turn.policies[2].budget(s) for s in ("push_turn", "approach")] == [same["ppo"].budget("push")] * 2
+    assert (turn.action_mode, turn.tasks, turn.training_seeds) == (tiers.action_mode, tiers.tasks, (0, 1, 2))
+    assert {u.id for u in turn.units() if u.kind == "train"} == {
+        u.id for u in tiers.units() if u.kind == "train" and u.policy.label == "ppo"
+        and u.scenario.label in ("push_turn", "approach")}
     track = runner.load_config(REPO / "experiments" / "configs" / "tiers_track.yaml")
     assert track.tasks == ("track",) and track.action_mode == "velocity" and track.training_seeds == (0, 1, 2)
     assert [s.label for s in track.scenarios] == ["random"] and track.scenarios[0].seeds == tuple(range(20))
@@ -379,6 +391,17 @@ def test_shipped_configs_are_valid():
     central_hp = load_hyperparams("ppo", "track", "central", central.policies[1].hyperparams)
     assert central_hp["observe"] == "reference" and central_hp["tracking"] == resolved["ppo_shared"]["tracking"]
     assert 3 * central.policies[1].budget("random") == policies["ppo_shared"].budget("random")
+    # ... and at the simulated time of the 5M robot-steps: the same but for the budget
+    # and the training-time evaluations' and checkpoints' spacing
+    central_5m = runner.load_config(REPO / "experiments" / "configs" / "tiers_track_central_5m.yaml")
+    assert [p.label for p in central_5m.policies] == ["expert", "ppo"] and central_5m.policies[1].wrapper == "central"
+    assert (central_5m.scenarios, central_5m.tasks, central_5m.action_mode, central_5m.training_seeds) == (
+        track.scenarios, track.tasks, track.action_mode, track.training_seeds)
+    assert central_5m.policies[1].budget("random") == -(-5_000_000 // 3)
+    central_5m_hp = load_hyperparams("ppo", "track", "central", central_5m.policies[1].hyperparams)
+    spacing = ("eval_freq", "checkpoint_freq")
+    assert {k: v for k, v in central_5m_hp.items() if k not in spacing} == {
+        k: v for k, v in central_hp.items() if k not in spacing}
     # ppo_shared at the 5M robot-steps: everything else as tiers_track.yaml's row, and the
     # same hyperparameters but for the training-time evaluations' and checkpoints' spacing
     long = runner.load_config(REPO / "experiments" / "configs" / "tiers_track_5m.yaml")
@@ -386,7 +409,6 @@ def test_shipped_configs_are_valid():
     assert (long.scenarios, long.tasks, long.action_mode, long.training_seeds) == (
         track.scenarios, track.tasks, track.action_mode, track.training_seeds)
     long_hp = load_hyperparams("ppo", "track", "shared", long.policies[1].hyperparams)
-    spacing = ("eval_freq", "checkpoint_freq")
     assert {k: v for k, v in long_hp.items() if k not in spacing} == {
         k: v for k, v in resolved["ppo_shared"].items() if k not in spacing}
     assert long.policies[1].name == policies["ppo_shared"].name and long.policies[1].wrapper == "shared"

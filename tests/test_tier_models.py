@@ -2,9 +2,10 @@
 the evaluation command and replays its committed episodes, and the committed tiers runs are
 complete (a row per tier and policy): docs/results/tiers/ (push, push_turn, approach and the
 full task), docs/results/tiers_push_bc/ (the push tier's BC and BC -> PPO rows re-trained on the
-current expert; they supersede the tiers run's) and the track tier's runs (the track task on
-random scenarios): docs/results/tiers_track/, tiers_track_sac/, tiers_track_central/ and
-tiers_track_5m/."""
+current expert; they supersede the tiers run's), docs/results/tiers_turn_approach_2m/ (PPO on
+push_turn and approach at 2M steps, beside the tiers run's 500k rows) and the track tier's runs
+(the track task on random scenarios): docs/results/tiers_track/, tiers_track_sac/,
+tiers_track_central/, tiers_track_5m/ and tiers_track_central_5m/."""
 
 from __future__ import annotations
 
@@ -28,20 +29,23 @@ def _summary(run: str) -> list[dict]:
     return json.loads((RESULTS / run / "summary.json").read_text())
 
 
-TRACK_RUNS = ("tiers_track", "tiers_track_sac", "tiers_track_central", "tiers_track_5m")
+TRACK_RUNS = ("tiers_track", "tiers_track_sac", "tiers_track_central", "tiers_track_5m", "tiers_track_central_5m")
 """The nominal track tier's runs: the main one, and SAC and PPO on the centralized wrapper and
-PPO on the shared one at 5M robot-steps, each run on its own with the SMC anchor."""
+PPO on the shared and the centralized wrappers at 5M robot-steps of simulated time, each run on
+its own with the SMC anchor."""
 
 
 def tier_rows() -> list[tuple[str, dict]]:
     """(tier, summary row) of the committed runs; a track-task row is the track tier's (the
     learned rows of every run of TRACK_RUNS). The learned rows of tiers_push_bc replace the
-    tiers run's rows of the same tier and policy."""
+    tiers run's rows of the same tier and policy; those of tiers_turn_approach_2m (another
+    budget) come beside them."""
     redone = [row for row in _summary("tiers_push_bc") if row["training_steps"] is not None]
     replaced = {(row["scenario"], row["policy"]) for row in redone}
     kept = [row for row in _summary("tiers") if (row["scenario"], row["policy"]) not in replaced]
-    extra_track = [row for run in TRACK_RUNS[1:] for row in _summary(run) if row["training_steps"] is not None]
-    rows = kept + redone + _summary("tiers_track") + extra_track
+    extra = [row for run in ("tiers_turn_approach_2m",) + TRACK_RUNS[1:] for row in _summary(run)
+             if row["training_steps"] is not None]
+    rows = kept + redone + _summary("tiers_track") + extra
     return [("track" if row["task"] == "track" else row["scenario"], row) for row in rows]
 
 
@@ -65,33 +69,46 @@ def _episodes(run: str, unit: str) -> list[dict]:
 
 
 def assert_anchors_reproduce(run: str, base: str, anchors: tuple[str, ...], episodes: int) -> None:
-    """The deterministic anchors of ``run`` are ``base``'s, run again: every episode agrees in
-    its success and collisions. When both runs were written on the same kind of CPU it agrees to
-    the last bit (its steps and final goal distance); across kinds (the Intel Xeon and the AMD
-    EPYC VMs: docs/results.md#determinism-across-cpus) the last-bit differences can move the
-    step at which the object comes within the goal tolerance, so the steps agree to within
-    ``CROSS_CPU_STEPS``."""
-    again_rows = {row["policy"]: row for row in _summary(run)}
-    before_rows = {row["policy"]: row for row in _summary(base) if row["scenario"] == again_rows[anchors[0]]["scenario"]}
+    """The deterministic anchors of ``run`` are ``base``'s, run again: on every scenario of
+    ``run``, every episode agrees in its success. When both runs were written on the same kind
+    of CPU it agrees to the last bit (its steps, collisions and final goal distance); across
+    kinds (the Intel Xeon and the AMD EPYC VMs: docs/results.md#determinism-across-cpus) the
+    last-bit differences can move the step at which the object comes within the goal tolerance,
+    and a contact by a step, so there the steps agree to within ``CROSS_CPU_STEPS`` and the
+    collisions to within ``CROSS_CPU_COLLISIONS``."""
+    def key(row: dict) -> tuple[str, str, str]:
+        return row["scenario"], row["task"], row["policy"]
+
+    again_rows = {key(row): row for row in _summary(run) if row["policy"] in anchors}
+    before_rows = {key(row): row for row in _summary(base)}
+    assert {policy for _, _, policy in again_rows} == set(anchors)
     same_cpu = _cpu(base) == _cpu(run)
-    outcome = ("seed", "success", "collisions")
-    for anchor in anchors:
-        (unit,) = again_rows[anchor]["units"]
+    for row_key, row in again_rows.items():
+        (unit,) = row["units"]
         again, before = _episodes(run, unit), _episodes(base, unit)
         assert len(again) == len(before) == episodes
         for a, b in zip(again, before):
-            assert [a[k] for k in outcome] == [b[k] for k in outcome], (run, unit, a["seed"])
+            where = (run, unit, a["seed"])
+            assert (a["seed"], a["success"]) == (b["seed"], b["success"]), where
             if same_cpu:
-                assert (a["steps"], a["final_goal_distance_m"]) == (b["steps"], b["final_goal_distance_m"])
+                assert [a[k] for k in ("steps", "collisions", "final_goal_distance_m")] == [
+                    b[k] for k in ("steps", "collisions", "final_goal_distance_m")], where
             else:
-                assert abs(int(a["steps"]) - int(b["steps"])) <= CROSS_CPU_STEPS * int(b["steps"]), (run, unit, a["seed"])
-        assert again_rows[anchor]["success_rate"] == before_rows[anchor]["success_rate"]
+                assert abs(int(a["steps"]) - int(b["steps"])) <= CROSS_CPU_STEPS * int(b["steps"]), where
+                assert abs(int(a["collisions"]) - int(b["collisions"])) <= CROSS_CPU_COLLISIONS, where
+        assert row["success_rate"] == before_rows[row_key]["success_rate"]
 
 
 CROSS_CPU_STEPS = 0.01
 """Relative difference allowed between the step counts of one deterministic episode run on two
 kinds of CPU. Seen: none on the push anchors' 200 episodes; on the SMC's 20 track-tier episodes,
-1118 against 1119 and 1229 against 1225 steps (0.33 %)."""
+1118 against 1119 and 1229 against 1225 steps (0.33 %); on the push_turn and approach anchors'
+400, 4 apart by 1-5 steps (0.98 %: the expert's approach episode 17, 510 against 515)."""
+
+CROSS_CPU_COLLISIONS = 1
+"""Difference allowed between the collision counts of one deterministic episode run on two
+kinds of CPU. Seen: one of the push_turn and approach anchors' 400 episodes (full forward on
+approach scenario 4, which drives into the walls: 4 against 3), none elsewhere."""
 
 
 def test_the_push_rerun_supersedes_only_the_imitation_rows_and_its_anchors_reproduce():
@@ -107,8 +124,24 @@ def test_the_push_rerun_supersedes_only_the_imitation_rows_and_its_anchors_repro
     assert_anchors_reproduce("tiers_push_bc", "tiers", ("expert", "forward"), 100)
 
 
+def test_the_2m_push_turn_and_approach_run_trains_the_tiers_run_s_units_and_its_anchors_reproduce():
+    """tiers_turn_approach_2m trained the tiers run's push_turn and approach PPO units (the same
+    unit names and seeds) at 2M steps instead of 500k, and its expert and full-forward rows are
+    the tiers run's, run again (tiers on an Intel Xeon, this run on an AMD EPYC)."""
+    rows = _summary("tiers_turn_approach_2m")
+    assert {(row["scenario"], row["policy"]) for row in rows} == {
+        (tier, policy) for tier in ("push_turn", "approach") for policy in ("expert", "forward", "ppo")}
+    old = {(row["scenario"], row["policy"]): row for row in _summary("tiers")}
+    for row in rows:
+        if row["policy"] == "ppo":
+            before = old[(row["scenario"], "ppo")]
+            assert row["units"] == before["units"] and row["seeds"] == before["seeds"] == [0, 1, 2]
+            assert row["training_steps"] >= 2_000_000 and before["training_steps"] < 600_000
+    assert_anchors_reproduce("tiers_turn_approach_2m", "tiers", ("expert", "forward"), 100)
+
+
 def test_the_separate_track_runs_share_the_track_tier_s_scenarios_and_smc_anchor():
-    """The SAC, centralized-PPO and 5M-robot-step track runs evaluate on the track tier's 20
+    """The SAC, centralized-PPO and 5M-robot-step track runs (shared and centralized) evaluate on the track tier's 20
     scenarios, and their SMC rows are the track tier's, episode by episode."""
     for run in TRACK_RUNS[1:]:
         rows = _summary(run)

@@ -1,8 +1,8 @@
 algo: ppo
 task: transport
 scenario: push_turn
-timesteps: 500000
-seed: 2
+timesteps: 2000000
+seed: 0
 wrapper: central
 action_mode: torque
 hyperparams:
