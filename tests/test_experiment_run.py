@@ -412,6 +412,17 @@ def test_shipped_configs_are_valid():
     assert {k: v for k, v in long_hp.items() if k not in spacing} == {
         k: v for k, v in resolved["ppo_shared"].items() if k not in spacing}
     assert long.policies[1].name == policies["ppo_shared"].name and long.policies[1].wrapper == "shared"
+    # ... and so is bc_ppo_shared at 5M robot-steps
+    bc_long = runner.load_config(REPO / "experiments" / "configs" / "tiers_track_bc_ppo_5m.yaml")
+    assert [p.label for p in bc_long.policies] == ["expert", "bc_ppo_shared"]
+    assert bc_long.policies[1].budget("random") == 5_000_000
+    assert (bc_long.scenarios, bc_long.tasks, bc_long.action_mode, bc_long.training_seeds) == (
+        track.scenarios, track.tasks, track.action_mode, track.training_seeds)
+    bc_long_hp = load_hyperparams("bc_ppo", "track", "shared", bc_long.policies[1].hyperparams)
+    assert {k: v for k, v in bc_long_hp.items() if k not in spacing} == {
+        k: v for k, v in resolved["bc_ppo_shared"].items() if k not in spacing}
+    assert (bc_long.policies[1].name, bc_long.policies[1].wrapper) == (
+        policies["bc_ppo_shared"].name, policies["bc_ppo_shared"].wrapper)
     full = runner.load_config(REPO / "experiments" / "configs" / "full.yaml")
     labels = {p.label: p for p in full.policies}
     assert set(labels) == {"expert", "random", "ppo", "ppo_shared", "sac", "td3", "bc", "bc_ppo"}
