@@ -327,6 +327,19 @@ def test_unreadable_config_and_bad_jobs_exit_2(tmp_path, capsys):
     assert "--jobs" in capsys.readouterr().err and not (tmp_path / "out").exists()
 
 
+def _same_tier(config, like) -> bool:
+    """Whether two experiment configs run the same tier: scenarios (with their evaluation seeds),
+    tasks, action mode and training seeds."""
+    def tier(c):
+        return c.scenarios, c.tasks, c.action_mode, c.training_seeds
+    return tier(config) == tier(like)
+
+
+def _except(keys: tuple[str, ...], hyperparams: dict) -> dict:
+    """``hyperparams`` without ``keys``."""
+    return {k: v for k, v in hyperparams.items() if k not in keys}
+
+
 def test_shipped_configs_are_valid():
     quick = runner.load_config(REPO / "experiments" / "configs" / "quick.yaml")
     assert [s.label for s in quick.scenarios] == ["paper_convex", "paper_concave", "random", "push"]
@@ -386,8 +399,7 @@ def test_shipped_configs_are_valid():
     # is three robot-steps)
     central = runner.load_config(REPO / "experiments" / "configs" / "tiers_track_central.yaml")
     assert [p.label for p in central.policies] == ["expert", "ppo"] and central.policies[1].wrapper == "central"
-    assert (central.scenarios, central.tasks, central.action_mode, central.training_seeds) == (
-        track.scenarios, track.tasks, track.action_mode, track.training_seeds)
+    assert _same_tier(central, track)
     central_hp = load_hyperparams("ppo", "track", "central", central.policies[1].hyperparams)
     assert central_hp["observe"] == "reference" and central_hp["tracking"] == resolved["ppo_shared"]["tracking"]
     assert 3 * central.policies[1].budget("random") == policies["ppo_shared"].budget("random")
@@ -395,32 +407,26 @@ def test_shipped_configs_are_valid():
     # and the training-time evaluations' and checkpoints' spacing
     central_5m = runner.load_config(REPO / "experiments" / "configs" / "tiers_track_central_5m.yaml")
     assert [p.label for p in central_5m.policies] == ["expert", "ppo"] and central_5m.policies[1].wrapper == "central"
-    assert (central_5m.scenarios, central_5m.tasks, central_5m.action_mode, central_5m.training_seeds) == (
-        track.scenarios, track.tasks, track.action_mode, track.training_seeds)
+    assert _same_tier(central_5m, track)
     assert central_5m.policies[1].budget("random") == -(-5_000_000 // 3)
     central_5m_hp = load_hyperparams("ppo", "track", "central", central_5m.policies[1].hyperparams)
     spacing = ("eval_freq", "checkpoint_freq")
-    assert {k: v for k, v in central_5m_hp.items() if k not in spacing} == {
-        k: v for k, v in central_hp.items() if k not in spacing}
+    assert _except(spacing, central_5m_hp) == _except(spacing, central_hp)
     # ppo_shared at the issue's 5M robot-steps: everything else as tiers_track.yaml's row, and the
     # same hyperparameters but for the training-time evaluations' and checkpoints' spacing
     long = runner.load_config(REPO / "experiments" / "configs" / "tiers_track_5m.yaml")
     assert [p.label for p in long.policies] == ["expert", "ppo_shared"] and long.policies[1].budget("random") == 5_000_000
-    assert (long.scenarios, long.tasks, long.action_mode, long.training_seeds) == (
-        track.scenarios, track.tasks, track.action_mode, track.training_seeds)
+    assert _same_tier(long, track)
     long_hp = load_hyperparams("ppo", "track", "shared", long.policies[1].hyperparams)
-    assert {k: v for k, v in long_hp.items() if k not in spacing} == {
-        k: v for k, v in resolved["ppo_shared"].items() if k not in spacing}
+    assert _except(spacing, long_hp) == _except(spacing, resolved["ppo_shared"])
     assert long.policies[1].name == policies["ppo_shared"].name and long.policies[1].wrapper == "shared"
     # ... and so is bc_ppo_shared at 5M robot-steps
     bc_long = runner.load_config(REPO / "experiments" / "configs" / "tiers_track_bc_ppo_5m.yaml")
     assert [p.label for p in bc_long.policies] == ["expert", "bc_ppo_shared"]
     assert bc_long.policies[1].budget("random") == 5_000_000
-    assert (bc_long.scenarios, bc_long.tasks, bc_long.action_mode, bc_long.training_seeds) == (
-        track.scenarios, track.tasks, track.action_mode, track.training_seeds)
+    assert _same_tier(bc_long, track)
     bc_long_hp = load_hyperparams("bc_ppo", "track", "shared", bc_long.policies[1].hyperparams)
-    assert {k: v for k, v in bc_long_hp.items() if k not in spacing} == {
-        k: v for k, v in resolved["bc_ppo_shared"].items() if k not in spacing}
+    assert _except(spacing, bc_long_hp) == _except(spacing, resolved["bc_ppo_shared"])
     assert (bc_long.policies[1].name, bc_long.policies[1].wrapper) == (
         policies["bc_ppo_shared"].name, policies["bc_ppo_shared"].wrapper)
     full = runner.load_config(REPO / "experiments" / "configs" / "full.yaml")

@@ -92,8 +92,8 @@ def assert_anchors_reproduce(run: str, base: str, anchors: tuple[str, ...], epis
             where = (run, unit, a["seed"])
             assert (a["seed"], a["success"]) == (b["seed"], b["success"]), where
             if same_cpu:
-                assert [a[k] for k in ("steps", "collisions", "final_goal_distance_m")] == [
-                    b[k] for k in ("steps", "collisions", "final_goal_distance_m")], where
+                exact = ("steps", "collisions", "final_goal_distance_m")
+                assert [a[k] for k in exact] == [b[k] for k in exact], where
             else:
                 assert abs(int(a["steps"]) - int(b["steps"])) <= CROSS_CPU_STEPS * int(b["steps"]), where
                 assert abs(int(a["collisions"]) - int(b["collisions"])) <= CROSS_CPU_COLLISIONS, where
@@ -142,8 +142,9 @@ def test_the_2m_push_turn_and_approach_run_trains_the_tiers_run_s_units_and_its_
 
 
 def test_the_separate_track_runs_share_the_track_tier_s_scenarios_and_smc_anchor():
-    """The SAC, centralized-PPO and 5M-robot-step track runs (PPO shared and centralized, BC -> PPO) evaluate on the track tier's 20
-    scenarios, and their SMC rows are the track tier's, episode by episode."""
+    """The SAC, centralized-PPO and 5M-robot-step track runs (PPO shared and centralized, BC ->
+    PPO) evaluate on the track tier's 20 scenarios, and their SMC rows are the track tier's,
+    episode by episode."""
     for run in TRACK_RUNS[1:]:
         rows = _summary(run)
         assert {(row["scenario"], row["task"]) for row in rows} == {("random", "track")}
