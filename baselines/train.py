@@ -314,8 +314,6 @@ class TrainConfig:
 
     def __post_init__(self) -> None:
         check_choices(self.algo, self.task, self.wrapper, self.randomization)
-        if self.algo in OFF_POLICY and self.wrapper != "central":
-            raise ConfigError(f"--algo {self.algo} runs on the centralized wrapper only (--wrapper central)")
         if self.action_mode not in ACTION_MODES:
             raise ConfigError(f"--action-mode must be {' or '.join(ACTION_MODES)}, got {self.action_mode!r}")
         if isinstance(self.timesteps, bool) or not (isinstance(self.timesteps, int) and self.timesteps >= 1):

@@ -14,7 +14,7 @@ import pathlib
 import re
 
 from baselines.tasks import TASKS
-from baselines.train import ALGOS, OFF_POLICY, SEED_STRIDE, WRAPPERS, load_hyperparams
+from baselines.train import ALGOS, SEED_STRIDE, WRAPPERS, load_hyperparams
 from baselines.train import ConfigError as TrainConfigError
 from envs.files import read_yaml
 from envs.transport.env import ACTION_MODES
@@ -146,7 +146,7 @@ class PolicySpec:
     """Its name in unit ids and files (letters, digits, - and _; unique in the config). Default:
     ``name``, or ``name_wrapper`` off the central wrapper."""
     wrapper: str = "central"
-    """The training wrapper (``baselines.train.WRAPPERS``; SAC and TD3: central only)."""
+    """The training wrapper (``baselines.train.WRAPPERS``)."""
     timesteps: int | tuple[tuple[str, int], ...] | None = None
     """Training steps (>= 1; required for a learned policy, None for a fixed one): one budget
     for every scenario, or per scenario label as ``((label, steps), ...)`` (a YAML mapping
@@ -181,8 +181,6 @@ class PolicySpec:
             return
         if self.wrapper not in WRAPPERS:
             raise ConfigError(f"must be one of {WRAPPERS}, got {self.wrapper!r}", "wrapper")
-        if self.name in OFF_POLICY and self.wrapper != "central":
-            raise ConfigError(f"{self.name} runs on the centralized wrapper only", "wrapper")
         if self.timesteps is None:
             raise ConfigError(f"is required for learned policy {self.name}", "timesteps")
         if isinstance(self.timesteps, tuple):

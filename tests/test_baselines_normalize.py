@@ -103,7 +103,7 @@ def test_built_in_files_evaluate_ten_episodes():
     assert T.EVAL_EPISODES == 10
     for algo in T.ALGOS:
         for task in ("transport", "track"):
-            for wrapper in ("central",) if algo in T.OFF_POLICY else ("central", "shared"):
+            for wrapper in T.WRAPPERS:
                 assert T.load_hyperparams(algo, task, wrapper)["eval_episodes"] == 10, (algo, task, wrapper)
 
 

@@ -61,6 +61,7 @@ RUNS = {
     "ppo-central-transport": ("ppo", "central", "transport", "torque", 128),
     "ppo-shared-track": ("ppo", "shared", "track", "velocity", 192),
     "sac-central-transport": ("sac", "central", "transport", "torque", 120),
+    "sac-shared-track": ("sac", "shared", "track", "velocity", 120),
     "td3-central-track": ("td3", "central", "track", "torque", 120),
     "bc-shared-transport": ("bc", "shared", "transport", "velocity", 1),
     "bc_ppo-central-track": ("bc_ppo", "central", "track", "velocity", 64),
@@ -325,7 +326,6 @@ def unknown_key_file(tmp_path):
 
 @pytest.mark.parametrize("args,message", [
     (["--algo", "dqn", "--timesteps", "10"], "--algo must be one of ppo, sac, td3, bc, bc_ppo, got 'dqn'"),
-    (["--algo", "sac", "--wrapper", "shared", "--timesteps", "10"], "--algo sac runs on the centralized wrapper only"),
     (["--algo", "ppo"], "--timesteps is required"),
     (["--timesteps", "10"], "--algo is required"),
     (["--algo", "ppo", "--timesteps", "0"], "--timesteps must be an integer >= 1, got 0"),
@@ -371,7 +371,7 @@ def test_out_holding_a_run_and_resume_of_a_non_run_are_errors(tmp_path, capsys):
 def test_hyperparameter_files_are_checked():
     for algo in T.ALGOS:  # every built-in file resolves for every task and its wrappers
         for task in ("transport", "track"):
-            for wrapper in ("central",) if algo in T.OFF_POLICY else T.WRAPPERS:
+            for wrapper in T.WRAPPERS:
                 hp = T.load_hyperparams(algo, task, wrapper)
                 assert set(hp) <= T.ENTRY_KEYS - {"shared"} and hp["n_envs"] >= 1 and "model" in hp
     shared = T.load_hyperparams("ppo", "transport", "shared")

@@ -23,7 +23,7 @@ import pytest
 import torch
 import yaml
 from gymnasium.vector import AutoresetMode, SyncVectorEnv
-from stable_baselines3 import PPO
+from stable_baselines3 import PPO, SAC
 from stable_baselines3.common.vec_env import DummyVecEnv, VecCheckNan, VecEnvWrapper, VecMonitor
 
 import baselines
@@ -310,6 +310,33 @@ def test_ppo_trains_through_the_batched_env_as_through_a_dummy_vec_env():
     assert all(torch.equal(pa[k], pb[k]) for k in pa)
     assert not torch.equal(pb["action_net.weight"], PPO("MlpPolicy", CentralSB3VecEnv(1), seed=0, device="cpu",
                                                         policy_kwargs={"net_arch": [16, 16]}).policy.state_dict()["action_net.weight"])
+
+
+def test_sac_trains_on_the_shared_wrapper_batched_as_unbatched():
+    """SAC (off-policy: a replay buffer with one column per VecEnv row) on two games of the
+    shared wrapper, one robot per row: the batched adapter and SharedVecEnv give the same replay
+    buffer, episode ends and terminal observations included, and the same networks bit for bit."""
+    def trained(env):
+        env.seed(0)
+        model = SAC("MlpPolicy", env, learning_starts=30, batch_size=32, buffer_size=1000, train_freq=1,
+                    gradient_steps=2, seed=0, device="cpu", policy_kwargs={"net_arch": [16, 16]})
+        model.learn(240)  # 40 game steps: every game ends twice (MAX_CYCLES 20)
+        return model
+
+    torch.set_num_threads(1)
+    ref, vec = sb3_pair("shared", "transport", 2)
+    a, b = trained(ref), trained(vec)
+    assert a.num_timesteps == b.num_timesteps == 240 and a.replay_buffer.n_envs == 6
+    ra, rb = a.replay_buffer, b.replay_buffer
+    assert ra.pos == rb.pos == 40  # game steps stored, one row per robot
+    ends = [t for t in range(40) if ra.dones[t].any()]
+    assert ends == [19, 39] and ra.dones[ends].all() and ra.timeouts[ends].all()  # max_cycles: truncations
+    for field in ("observations", "next_observations", "actions", "rewards", "dones", "timeouts"):
+        assert np.array_equal(getattr(ra, field), getattr(rb, field)), field
+    pa, pb = a.policy.state_dict(), b.policy.state_dict()
+    assert all(torch.equal(pa[k], pb[k]) for k in pa)
+    # the stored next observation at an episode's end is its terminal one, not the reset's
+    assert not np.array_equal(ra.next_observations[19], ra.observations[20])
 
 
 def test_make_vec_env_is_batched_for_several_games(tmp_path):

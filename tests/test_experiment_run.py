@@ -294,8 +294,6 @@ BAD_CONFIGS = {
     "negative seed": (_set(["scenarios", 1, "seeds"], [-1, 2]), "'scenarios[1].seeds'"),
     "one-number seed range": (_set(["scenarios", 1, "seeds"], [4]), "'scenarios[1].seeds'"),
     "training for the expert": (_set(["policies", 0], {"name": "expert", "timesteps": 10}), "'policies[0].timesteps'"),
-    "sac on the shared wrapper": (_set(["policies", 2], {"name": "sac", "wrapper": "shared", "timesteps": 10}),
-                                  "'policies[2].wrapper'"),
     "a task the config lacks": (_set(["policies", 2, "tasks"], ["push"]), "'policies[2].tasks'"),
     "missing hyperparameter file": (_set(["policies", 2, "hyperparams"], "none.yml"), "'policies[2].hyperparams'"),
     "label used twice": (_set(["policies", 1], {"name": "random", "label": "expert"}), "'policies[1].label'"),
@@ -395,6 +393,15 @@ def test_shipped_configs_are_valid():
     assert [p.label for p in sac.policies] == ["expert", "sac"] and sac.scenarios == track.scenarios
     sac_hp = load_hyperparams("sac", "track", "central", sac.policies[1].hyperparams)
     assert sac_hp["observe"] == "reference" and sac_hp["tracking"] == resolved["ppo_shared"]["tracking"]
+    # SAC on the shared wrapper: the centralized SAC's network and optimizer settings, and
+    # ppo_shared's options and budget in robot-steps
+    sac_shared = runner.load_config(REPO / "experiments" / "configs" / "tiers_track_sac_shared.yaml")
+    assert [p.label for p in sac_shared.policies] == ["expert", "sac_shared"] and _same_tier(sac_shared, track)
+    assert sac_shared.policies[1].wrapper == "shared" and sac_shared.policies[1].budget("random") == 1_500_000
+    sac_shared_hp = load_hyperparams("sac", "track", "shared", sac_shared.policies[1].hyperparams)
+    assert sac_shared_hp["observe"] == "reference" and sac_shared_hp["tracking"] == resolved["ppo_shared"]["tracking"]
+    same_model = ("policy", "learning_rate", "batch_size", "tau", "gamma", "policy_kwargs")
+    assert {k: sac_shared_hp["model"][k] for k in same_model} == {k: sac_hp["model"][k] for k in same_model}
     # PPO on the centralized wrapper: ppo_shared's options, and its simulated time (a game step
     # is three robot-steps)
     central = runner.load_config(REPO / "experiments" / "configs" / "tiers_track_central.yaml")

@@ -1,4 +1,4 @@
-# SAC hyperparameters per task (centralized wrapper only). Keys: see baselines/train.py.
+# SAC hyperparameters per task (either wrapper; no `shared` overrides). Keys: see baselines/train.py.
 transport:
   n_envs: 1
   eval_freq: 20000

@@ -1,4 +1,4 @@
-# TD3 hyperparameters per task (centralized wrapper only). Keys: see baselines/train.py;
+# TD3 hyperparameters per task (either wrapper; no `shared` overrides). Keys: see baselines/train.py;
 # action_noise_std is the std of SB3's NormalActionNoise on every action entry.
 transport:
   n_envs: 1

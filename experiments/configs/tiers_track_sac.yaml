@@ -1,6 +1,7 @@
 # tiers_track_sac: SAC on issue 14's track tier (tiers_track.yaml's task, scenarios and seeds),
-# a run of its own because SAC trains on the centralized wrapper only and at a tenth of PPO's
-# steps per second on this machine. The SMC (expert) against SAC from scratch, the network
+# a run of its own because SAC then trained on the centralized wrapper only (since
+# 2026-12-22 it runs on the shared one too: tiers_track_sac_shared.yaml) and at a tenth of
+# PPO's steps per second on this machine. The SMC (expert) against SAC from scratch, the network
 # reading only each robot's six reference fields, with the track task's training options
 # (tiers_track_sac.yml). Budget: 150,000 game steps per seed (= 450,000 robot-steps), three
 # seeds; evaluation on the 20 unseen random scenarios (reset seeds 0-19). Velocity mode.

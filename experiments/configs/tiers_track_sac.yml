@@ -1,5 +1,5 @@
 # SAC for experiments/configs/tiers_track_sac.yaml: baselines/hyperparams/sac.yml's track entry
-# (centralized wrapper: one network for the team, SAC runs on no other) with the network
+# (centralized wrapper: one network for the team) with the network
 # reading only each robot's six reference fields (observe: reference, baselines/features.py),
 # evaluations every 50,000 steps on 10 held-out episodes, and the training options of
 # tiers_track_bc_ppo.yml: the tracking bonus exp(-(e / 0.05 m)^2), the episode ended when a
