@@ -5,7 +5,8 @@ full task), docs/results/tiers_push_bc/ (the push tier's BC and BC -> PPO rows r
 current expert; they supersede the tiers run's), docs/results/tiers_turn_approach_2m/ (PPO on
 push_turn and approach at 2M steps, beside the tiers run's 500k rows) and the track tier's runs
 (the track task on random scenarios): docs/results/tiers_track/, tiers_track_sac/,
-tiers_track_central/, tiers_track_5m/, tiers_track_central_5m/ and tiers_track_bc_ppo_5m/."""
+tiers_track_sac_shared/, tiers_track_central/, tiers_track_5m/, tiers_track_central_5m/ and
+tiers_track_bc_ppo_5m/."""
 
 from __future__ import annotations
 
@@ -29,11 +30,12 @@ def _summary(run: str) -> list[dict]:
     return json.loads((RESULTS / run / "summary.json").read_text())
 
 
-TRACK_RUNS = ("tiers_track", "tiers_track_sac", "tiers_track_central", "tiers_track_5m", "tiers_track_central_5m",
-              "tiers_track_bc_ppo_5m")
-"""The nominal track tier's runs: the main one, and SAC and PPO on the centralized wrapper, PPO
-on the shared and the centralized wrappers at 5M robot-steps of simulated time and BC -> PPO at
-5M robot-steps, each run on its own with the SMC anchor."""
+TRACK_RUNS = ("tiers_track", "tiers_track_sac", "tiers_track_sac_shared", "tiers_track_central", "tiers_track_5m",
+              "tiers_track_central_5m", "tiers_track_bc_ppo_5m")
+"""The nominal track tier's runs: the main one, and SAC on the centralized and the shared
+wrappers, PPO on the centralized wrapper, PPO on the shared and the centralized wrappers at 5M
+robot-steps of simulated time and BC -> PPO at 5M robot-steps, each run on its own with the SMC
+anchor."""
 
 
 def tier_rows() -> list[tuple[str, dict]]:
@@ -142,9 +144,9 @@ def test_the_2m_push_turn_and_approach_run_trains_the_tiers_run_s_units_and_its_
 
 
 def test_the_separate_track_runs_share_the_track_tier_s_scenarios_and_smc_anchor():
-    """The SAC, centralized-PPO and 5M-robot-step track runs (PPO shared and centralized, BC ->
-    PPO) evaluate on the track tier's 20 scenarios, and their SMC rows are the track tier's,
-    episode by episode."""
+    """The SAC (centralized and shared), centralized-PPO and 5M-robot-step track runs (PPO
+    shared and centralized, BC -> PPO) evaluate on the track tier's 20 scenarios, and their SMC
+    rows are the track tier's, episode by episode."""
     for run in TRACK_RUNS[1:]:
         rows = _summary(run)
         assert {(row["scenario"], row["task"]) for row in rows} == {("random", "track")}
