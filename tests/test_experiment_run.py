@@ -436,6 +436,11 @@ def test_shipped_configs_are_valid():
     assert _except(spacing, bc_long_hp) == _except(spacing, resolved["bc_ppo_shared"])
     assert (bc_long.policies[1].name, bc_long.policies[1].wrapper) == (
         policies["bc_ppo_shared"].name, policies["bc_ppo_shared"].wrapper)
+    # the moonshot at 5M robot-steps: tiers_track_dr.yaml's tier and randomization, and the
+    # nominal 5M run's BC -> PPO
+    dr_long = runner.load_config(REPO / "experiments" / "configs" / "tiers_track_dr_5m.yaml")
+    assert _same_tier(dr_long, dr) and dr_long.randomization == dr.randomization == "default"
+    assert dr_long.policies == bc_long.policies
     full = runner.load_config(REPO / "experiments" / "configs" / "full.yaml")
     labels = {p.label: p for p in full.policies}
     assert set(labels) == {"expert", "random", "ppo", "ppo_shared", "sac", "td3", "bc", "bc_ppo"}

@@ -6,7 +6,8 @@ current expert; they supersede the tiers run's), docs/results/tiers_turn_approac
 push_turn and approach at 2M steps, beside the tiers run's 500k rows) and the track tier's runs
 (the track task on random scenarios): docs/results/tiers_track/, tiers_track_sac/,
 tiers_track_sac_shared/, tiers_track_central/, tiers_track_5m/, tiers_track_central_5m/ and
-tiers_track_bc_ppo_5m/."""
+tiers_track_bc_ppo_5m/; and the randomized track run at 5M robot-steps, tiers_track_dr_5m/,
+against tiers_track_dr/."""
 
 from __future__ import annotations
 
@@ -152,6 +153,20 @@ def test_the_separate_track_runs_share_the_track_tier_s_scenarios_and_smc_anchor
         assert {(row["scenario"], row["task"]) for row in rows} == {("random", "track")}
         assert [row["policy"] for row in rows if row["training_steps"] is None] == ["expert"]
         assert_anchors_reproduce(run, "tiers_track", ("expert",), 20)
+
+
+def test_the_randomized_5m_track_run_fine_tunes_the_randomized_tier_s_units_and_its_anchor_reproduces():
+    """tiers_track_dr_5m trained tiers_track_dr's BC -> PPO units (the same unit names and seeds)
+    at 5M robot-steps instead of 1.5M, and its SMC row is tiers_track_dr's, run again on the
+    same randomized scenarios (tiers_track_dr on an Intel Xeon, this run on an AMD EPYC)."""
+    rows = {row["policy"]: row for row in _summary("tiers_track_dr_5m")}
+    assert set(rows) == {"expert", "bc_ppo_shared"}
+    assert {(row["scenario"], row["task"]) for row in rows.values()} == {("random", "track")}
+    (before,) = [row for row in _summary("tiers_track_dr") if row["policy"] == "bc_ppo_shared"]
+    after = rows["bc_ppo_shared"]
+    assert after["units"] == before["units"] and after["seeds"] == before["seeds"] == [0, 1, 2]
+    assert after["training_steps"] >= 5_000_000 and before["training_steps"] < 1_600_000
+    assert_anchors_reproduce("tiers_track_dr_5m", "tiers_track_dr", ("expert",), 20)
 
 
 def test_every_tier_has_one_committed_model_with_its_config():
