@@ -18,6 +18,7 @@ import numpy as np
 import pytest
 import yaml
 
+from baselines.train import load_hyperparams
 from experiments import run as runner
 from experiments.config import ConfigError, load_config
 from experiments.summary import SUMMARY_KEYS, summary_rows, t_interval, wilson_interval
@@ -338,6 +339,16 @@ def _except(keys: tuple[str, ...], hyperparams: dict) -> dict:
     return {k: v for k, v in hyperparams.items() if k not in keys}
 
 
+def _track_run(name: str, like, label: str):
+    """experiments/configs/<name>.yaml, a track run of its own: ``like``'s tier (_same_tier),
+    and as policies the SMC anchor and one learned row labelled ``label``. Returns the config,
+    that row's PolicySpec and its resolved hyperparameters."""
+    config = runner.load_config(REPO / "experiments" / "configs" / f"{name}.yaml")
+    assert [p.label for p in config.policies] == ["expert", label] and _same_tier(config, like)
+    row = config.policies[1]
+    return config, row, load_hyperparams(row.name, "track", row.wrapper, row.hyperparams)
+
+
 def test_shipped_configs_are_valid():
     quick = runner.load_config(REPO / "experiments" / "configs" / "quick.yaml")
     assert [s.label for s in quick.scenarios] == ["paper_convex", "paper_concave", "random", "push"]
@@ -378,7 +389,6 @@ def test_shipped_configs_are_valid():
     assert [p.label for p in track.policies] == ["expert", "zero", "bc_shared_all", "bc", "bc_shared", "bc_ppo_shared",
                                                  "ppo_shared"]
     assert [p.wrapper for p in track.policies[2:]] == ["shared", "central", "shared", "shared", "shared"]
-    from baselines.train import load_hyperparams
     resolved = {p.label: load_hyperparams(p.name, "track", p.wrapper, p.hyperparams) for p in track.policies[2:]}
     # the ablation reads the whole observation, every other network the reference fields
     assert [hp.get("observe", "all") for hp in resolved.values()] == ["all"] + ["reference"] * 4
@@ -395,47 +405,34 @@ def test_shipped_configs_are_valid():
     assert sac_hp["observe"] == "reference" and sac_hp["tracking"] == resolved["ppo_shared"]["tracking"]
     # SAC on the shared wrapper: the centralized SAC's network and optimizer settings, and
     # ppo_shared's options and budget in robot-steps
-    sac_shared = runner.load_config(REPO / "experiments" / "configs" / "tiers_track_sac_shared.yaml")
-    assert [p.label for p in sac_shared.policies] == ["expert", "sac_shared"] and _same_tier(sac_shared, track)
-    assert sac_shared.policies[1].wrapper == "shared" and sac_shared.policies[1].budget("random") == 1_500_000
-    sac_shared_hp = load_hyperparams("sac", "track", "shared", sac_shared.policies[1].hyperparams)
+    _, sac_shared, sac_shared_hp = _track_run("tiers_track_sac_shared", track, "sac_shared")
+    assert sac_shared.wrapper == "shared" and sac_shared.budget("random") == 1_500_000
     assert sac_shared_hp["observe"] == "reference" and sac_shared_hp["tracking"] == resolved["ppo_shared"]["tracking"]
     same_model = ("policy", "learning_rate", "batch_size", "tau", "gamma", "policy_kwargs")
     assert {k: sac_shared_hp["model"][k] for k in same_model} == {k: sac_hp["model"][k] for k in same_model}
     # PPO on the centralized wrapper: ppo_shared's options, and its simulated time (a game step
     # is three robot-steps)
-    central = runner.load_config(REPO / "experiments" / "configs" / "tiers_track_central.yaml")
-    assert [p.label for p in central.policies] == ["expert", "ppo"] and central.policies[1].wrapper == "central"
-    assert _same_tier(central, track)
-    central_hp = load_hyperparams("ppo", "track", "central", central.policies[1].hyperparams)
+    _, central, central_hp = _track_run("tiers_track_central", track, "ppo")
+    assert central.wrapper == "central"
     assert central_hp["observe"] == "reference" and central_hp["tracking"] == resolved["ppo_shared"]["tracking"]
-    assert 3 * central.policies[1].budget("random") == policies["ppo_shared"].budget("random")
+    assert 3 * central.budget("random") == policies["ppo_shared"].budget("random")
     # ... and at the simulated time of the issue's 5M robot-steps: the same but for the budget
     # and the training-time evaluations' and checkpoints' spacing
-    central_5m = runner.load_config(REPO / "experiments" / "configs" / "tiers_track_central_5m.yaml")
-    assert [p.label for p in central_5m.policies] == ["expert", "ppo"] and central_5m.policies[1].wrapper == "central"
-    assert _same_tier(central_5m, track)
-    assert central_5m.policies[1].budget("random") == -(-5_000_000 // 3)
-    central_5m_hp = load_hyperparams("ppo", "track", "central", central_5m.policies[1].hyperparams)
+    _, central_5m, central_5m_hp = _track_run("tiers_track_central_5m", track, "ppo")
+    assert central_5m.wrapper == "central" and central_5m.budget("random") == -(-5_000_000 // 3)
     spacing = ("eval_freq", "checkpoint_freq")
     assert _except(spacing, central_5m_hp) == _except(spacing, central_hp)
     # ppo_shared at the issue's 5M robot-steps: everything else as tiers_track.yaml's row, and the
     # same hyperparameters but for the training-time evaluations' and checkpoints' spacing
-    long = runner.load_config(REPO / "experiments" / "configs" / "tiers_track_5m.yaml")
-    assert [p.label for p in long.policies] == ["expert", "ppo_shared"] and long.policies[1].budget("random") == 5_000_000
-    assert _same_tier(long, track)
-    long_hp = load_hyperparams("ppo", "track", "shared", long.policies[1].hyperparams)
+    _, long, long_hp = _track_run("tiers_track_5m", track, "ppo_shared")
+    assert long.budget("random") == 5_000_000
     assert _except(spacing, long_hp) == _except(spacing, resolved["ppo_shared"])
-    assert long.policies[1].name == policies["ppo_shared"].name and long.policies[1].wrapper == "shared"
+    assert long.name == policies["ppo_shared"].name and long.wrapper == "shared"
     # ... and so is bc_ppo_shared at 5M robot-steps
-    bc_long = runner.load_config(REPO / "experiments" / "configs" / "tiers_track_bc_ppo_5m.yaml")
-    assert [p.label for p in bc_long.policies] == ["expert", "bc_ppo_shared"]
-    assert bc_long.policies[1].budget("random") == 5_000_000
-    assert _same_tier(bc_long, track)
-    bc_long_hp = load_hyperparams("bc_ppo", "track", "shared", bc_long.policies[1].hyperparams)
+    bc_long, bc_long_row, bc_long_hp = _track_run("tiers_track_bc_ppo_5m", track, "bc_ppo_shared")
+    assert bc_long_row.budget("random") == 5_000_000
     assert _except(spacing, bc_long_hp) == _except(spacing, resolved["bc_ppo_shared"])
-    assert (bc_long.policies[1].name, bc_long.policies[1].wrapper) == (
-        policies["bc_ppo_shared"].name, policies["bc_ppo_shared"].wrapper)
+    assert (bc_long_row.name, bc_long_row.wrapper) == (policies["bc_ppo_shared"].name, policies["bc_ppo_shared"].wrapper)
     # the moonshot at 5M robot-steps: tiers_track_dr.yaml's tier and randomization, and the
     # nominal 5M run's BC -> PPO
     dr_long = runner.load_config(REPO / "experiments" / "configs" / "tiers_track_dr_5m.yaml")
