@@ -21,6 +21,13 @@ style; ``--hyperparams`` names another file of the same form). Each task's entry
 defaults to ``EVAL_EPISODES`` (10, the value of every built-in file); smaller values are
 accepted (quick configurations and tests use 1 or 2).
 
+``base`` (a path, relative to the file that names it): the entry extends the same task's entry
+of that file, its own keys merged on top. Mappings merge key by key, at any depth (``model``,
+``bc``, ``tracking``, ``shared`` and their ``policy_kwargs``); any other value replaces the
+base's. The base may have a base of its own; a cycle is an error. So a file that changes one
+setting of another (``observe: reference_own_velocity`` over ``tiers_track_bc_ppo.yml``) says
+only that, and cannot drift from it.
+
 ``normalize``: ``false`` (the default: no normalization, the runs of earlier versions bit for
 bit) or SB3 ``VecNormalize`` keyword arguments, a mapping of ``norm_obs``, ``norm_reward``,
 ``clip_obs``, ``clip_reward``, ``gamma`` (another key is an error); ``true`` is the empty
@@ -50,7 +57,9 @@ only) gives each robot's row its own share of the reward (``TransportEnv``'s Rew
 ``observe`` (default ``all``): what the policy network reads of its observation; ``reference``
 (track only) reads each robot's six reference fields and nothing else
 (``baselines.features.ReferenceFeatures``: a clone then cannot lean on inputs the SMC does not
-use). The observation itself, and so the env and the saved model's spaces, are unchanged.
+use); ``reference_own_velocity`` (track only, for torque mode) reads those six and the robot's
+own v and omega. The observation itself, and so the env and the saved model's spaces, are
+unchanged.
 
 ``critic_warmup`` (bc_ppo only; default 0): the first that many of the ``--timesteps`` PPO
 steps update the value network alone, the actor frozen as cloned (``frozen_actor``), so that
@@ -126,7 +135,7 @@ HYPERPARAMS_DIR = pathlib.Path(__file__).resolve().parent / "hyperparams"
 TRAIN_SEED, EVAL_SEED, DEMO_SEED = 1_000_000, 2_000_000, 3_000_000
 SEED_STRIDE = 1000
 ENTRY_KEYS = {"n_envs", "eval_freq", "eval_episodes", "checkpoint_freq", "model", "bc", "demo_steps", "demo_noise",
-              "action_noise_std", "normalize", "critic_warmup", "tracking", "reward_split", "observe", "shared"}
+              "action_noise_std", "normalize", "critic_warmup", "tracking", "reward_split", "observe", "shared", "base"}
 EVAL_EPISODES = 10
 """The default ``eval_episodes``: episodes per training-time evaluation (games, for the shared wrapper)."""
 NORMALIZE_KEYS = ("norm_obs", "norm_reward", "clip_obs", "clip_reward", "gamma")
@@ -147,10 +156,17 @@ def sb3_class(algo: str):
     return {"ppo": PPO, "bc": PPO, "bc_ppo": PPO, "sac": SAC, "td3": TD3, "a2c": A2C, "ddpg": DDPG}[algo]
 
 
-def load_hyperparams(algo: str, task: str, wrapper: str, path: os.PathLike | None = None) -> dict:
-    """The resolved hyperparameters of ``algo`` for ``task`` and ``wrapper`` (see the module
-    docstring); raises ``ConfigError`` naming a missing task or an unknown key."""
-    path = pathlib.Path(path) if path is not None else HYPERPARAMS_DIR / f"{algo}.yml"
+def _merged(base: dict, over: dict) -> dict:
+    """``over`` on top of ``base``: mappings merged key by key at any depth, other values replaced."""
+    out = dict(base)
+    for key, value in over.items():
+        out[key] = _merged(out[key], value) if isinstance(value, dict) and isinstance(out.get(key), dict) else value
+    return out
+
+
+def _raw_entry(path: pathlib.Path, task: str, seen: tuple) -> dict:
+    """``task``'s entry of the file ``path``, checked for unknown keys, with its ``base`` chain
+    resolved (``seen``: the files of the chain so far, for the cycle check)."""
     table = read_yaml(path, "hyperparameter file", ConfigError)
     if not isinstance(table, dict) or task not in table:
         raise ConfigError(f"hyperparameter file {str(path)!r} has no entry for task {task!r}")
@@ -160,11 +176,31 @@ def load_hyperparams(algo: str, task: str, wrapper: str, path: os.PathLike | Non
     unknown = set(entry) - ENTRY_KEYS
     if unknown:
         raise ConfigError(f"{path}: unknown key {sorted(unknown)[0]!r} in {task!r} (allowed: {', '.join(sorted(ENTRY_KEYS))})")
+    if "base" not in entry:
+        return entry
+    name = entry.pop("base")
+    if not isinstance(name, str) or not name:
+        raise ConfigError(f"{path}: {task}.base must be the path of a hyperparameter file, got {name!r}")
+    base = (path.parent / name).resolve()
+    chain = seen + (path.resolve(),)
+    if base in chain:
+        raise ConfigError(f"{path}: {task}.base {name!r} makes a cycle: {' -> '.join(str(p) for p in chain + (base,))}")
+    if not base.is_file():
+        raise ConfigError(f"{path}: {task}.base {name!r} is not a file ({base})")
+    return _merged(_raw_entry(base, task, chain), entry)
+
+
+def load_hyperparams(algo: str, task: str, wrapper: str, path: os.PathLike | None = None) -> dict:
+    """The resolved hyperparameters of ``algo`` for ``task`` and ``wrapper`` (see the module
+    docstring); raises ``ConfigError`` naming a missing task or an unknown key."""
+    path = pathlib.Path(path) if path is not None else HYPERPARAMS_DIR / f"{algo}.yml"
+    entry = _raw_entry(path, task, ())
     shared = entry.pop("shared", None) or {}
     if wrapper == "shared":
-        unknown = set(shared) - ENTRY_KEYS
+        unknown = set(shared) - (ENTRY_KEYS - {"base", "shared"})
         if unknown:
-            raise ConfigError(f"{path}: unknown key {sorted(unknown)[0]!r} in {task}.shared")
+            raise ConfigError(f"{path}: unknown key {sorted(unknown)[0]!r} in {task}.shared (base and shared belong "
+                              "in the task's entry)")
         for key, value in shared.items():
             if isinstance(value, dict) and isinstance(entry.get(key), dict):
                 entry[key] = {**entry[key], **value}
@@ -195,9 +231,9 @@ def load_hyperparams(algo: str, task: str, wrapper: str, path: os.PathLike | Non
 
         if entry["observe"] not in OBSERVE:
             raise ConfigError(f"{path}: {task}.observe must be one of {', '.join(OBSERVE)}, got {entry['observe']!r}")
-        if entry["observe"] == "reference" and task != "track":
-            raise ConfigError(f"{path}: {task}.observe 'reference' is for the track task only (its observation "
-                              "holds the planner's reference)")
+        if entry["observe"] != "all" and task != "track":
+            raise ConfigError(f"{path}: {task}.observe {entry['observe']!r} is for the track task only (its "
+                              "observation holds the planner's reference)")
     if "critic_warmup" in entry:
         value = entry["critic_warmup"]
         if algo != "bc_ppo":

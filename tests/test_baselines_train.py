@@ -398,6 +398,46 @@ def test_bad_hyperparameter_values_are_config_errors(tmp_path):
         T.load_hyperparams("ppo", "transport", "central", tmp_path / "broken.yml")
 
 
+def test_a_hyperparameter_entry_extends_its_base(tmp_path):
+    """``base``: the named file's entry for the same task, with this entry merged on top (mappings
+    key by key at any depth, other values replaced), through a chain of bases, relative to the
+    file that names each; every key of every file is checked, and a cycle is an error."""
+    (tmp_path / "sub").mkdir()
+    root = {"track": {"n_envs": 8, "observe": "reference", "tracking": {"bonus": 1.0, "scale": 0.05},
+                      "model": {"learning_rate": 1.0e-4, "n_steps": 256, "policy_kwargs": {"net_arch": [64], "log_std_init": -1.5}},
+                      "shared": {"n_envs": 4, "model": {"batch_size": 768}}}}
+    (tmp_path / "root.yml").write_text(yaml.safe_dump(root))
+    (tmp_path / "sub" / "mid.yml").write_text(yaml.safe_dump({"track": {
+        "base": "../root.yml", "observe": "reference_own_velocity", "model": {"policy_kwargs": {"net_arch": [32, 32]}}}}))
+    (tmp_path / "leaf.yml").write_text(yaml.safe_dump({"track": {"base": "sub/mid.yml", "tracking": {"scale": 0.1},
+                                                                 "shared": {"model": {"n_steps": 128}}}}))
+    leaf = T.load_hyperparams("ppo", "track", "shared", tmp_path / "leaf.yml")
+    plain = T.load_hyperparams("ppo", "track", "shared", tmp_path / "root.yml")
+    assert "base" not in leaf and leaf["observe"] == "reference_own_velocity" and plain["observe"] == "reference"
+    assert leaf["tracking"] == {"bonus": 1.0, "scale": 0.1}
+    assert leaf["model"] == {"learning_rate": 1.0e-4, "n_steps": 128, "batch_size": 768,
+                             "policy_kwargs": {"net_arch": [32, 32], "log_std_init": -1.5}}
+    assert leaf["n_envs"] == 4 and T.load_hyperparams("ppo", "track", "central", tmp_path / "leaf.yml")["n_envs"] == 8
+    assert {k: v for k, v in leaf.items() if k not in ("observe", "tracking", "model")} == \
+        {k: v for k, v in plain.items() if k not in ("observe", "tracking", "model")}
+    cases = [({"track": {"base": "nowhere.yml"}}, "track.base 'nowhere.yml' is not a file"),
+             ({"track": {"base": 3}}, "track.base must be the path of a hyperparameter file, got 3"),
+             ({"track": {"base": "h.yml"}}, "track.base 'h.yml' makes a cycle"),
+             ({"track": {"base": "root.yml", "n_stepz": 1}}, "unknown key 'n_stepz' in 'track'"),
+             ({"track": {"base": "root.yml", "observe": "ref"}}, "track.observe must be one of"),
+             ({"transport": {"base": "root.yml"}}, "has no entry for task 'transport'"),
+             ({"track": {"shared": {"base": "root.yml"}}}, r"unknown key 'base' in track.shared \(base and shared")]
+    for table, message in cases:
+        (tmp_path / "h.yml").write_text(yaml.safe_dump(table))
+        task = next(iter(table))
+        with pytest.raises(T.ConfigError, match=message):
+            T.load_hyperparams("ppo", task, "shared", tmp_path / "h.yml")
+    (tmp_path / "a.yml").write_text(yaml.safe_dump({"track": {"base": "b.yml"}}))
+    (tmp_path / "b.yml").write_text(yaml.safe_dump({"track": {"base": "a.yml"}}))
+    with pytest.raises(T.ConfigError, match=r"a.yml -> .*b.yml -> .*a.yml"):
+        T.load_hyperparams("ppo", "track", "shared", tmp_path / "a.yml")
+
+
 # ------------------------------------------------------------------ experiments.evaluate
 def run_evaluate(tmp_path, *args, name="r.json"):
     path = tmp_path / name

@@ -438,6 +438,32 @@ def test_shipped_configs_are_valid():
     dr_long = runner.load_config(REPO / "experiments" / "configs" / "tiers_track_dr_5m.yaml")
     assert _same_tier(dr_long, dr) and dr_long.randomization == dr.randomization == "default"
     assert dr_long.policies == bc_long.policies
+    # the track tier in torque mode: tiers_track.yaml's scenarios, seeds, anchors and rows
+    # bc_shared, bc_ppo_shared and ppo_shared, but for the action mode and what the networks
+    # read (each .yml names its velocity-mode file as its base and changes observe only)
+    torque = runner.load_config(REPO / "experiments" / "configs" / "tiers_track_torque.yaml")
+    assert (torque.action_mode, torque.scenarios, torque.tasks, torque.training_seeds, torque.randomization) == (
+        "torque", track.scenarios, track.tasks, track.training_seeds, track.randomization)
+    assert [p.label for p in torque.policies] == ["expert", "zero", "bc_shared", "bc_ppo_shared", "ppo_shared"]
+    assert torque.policies[:2] == track.policies[:2]
+    for row in torque.policies[2:]:
+        hp = load_hyperparams(row.name, "track", row.wrapper, row.hyperparams)
+        assert hp["observe"] == "reference_own_velocity"
+        assert _except(("observe",), hp) == _except(("observe",), resolved[row.label])
+        velocity = policies[row.label]
+        assert (row.name, row.wrapper, row.budget("random")) == (velocity.name, velocity.wrapper,
+                                                                 velocity.budget("random"))
+    # ... and its ablation of what the clone reads: the torque run's BC row and the velocity-mode
+    # BC row's hyperparameters (the six reference fields alone), on the tier's first 5 scenarios
+    ablation = runner.load_config(REPO / "experiments" / "configs" / "tiers_track_torque_ablation.yaml")
+    assert (ablation.action_mode, ablation.tasks, ablation.training_seeds) == ("torque", track.tasks, track.training_seeds)
+    assert [s.label for s in ablation.scenarios] == ["random"] and ablation.scenarios[0].seeds == tuple(range(5))
+    assert [p.label for p in ablation.policies] == ["expert", "bc_shared", "bc_shared_reference"]
+    assert ablation.policies[:2] == (torque.policies[0], torque.policies[2])
+    reference = ablation.policies[2]
+    assert (reference.name, reference.wrapper, reference.hyperparams) == (
+        policies["bc_shared"].name, policies["bc_shared"].wrapper, policies["bc_shared"].hyperparams)
+    assert reference.budget("random") == torque.policies[2].budget("random")
     full = runner.load_config(REPO / "experiments" / "configs" / "full.yaml")
     labels = {p.label: p for p in full.policies}
     assert set(labels) == {"expert", "random", "ppo", "ppo_shared", "sac", "td3", "bc", "bc_ppo"}

@@ -1,0 +1,6 @@
+# BC -> PPO for experiments/configs/tiers_track_torque.yaml: tiers_track_bc_ppo.yml (its
+# demonstrations, critic warm-up, PPO settings and training options) with the network reading
+# each robot's own velocity too (observe: reference_own_velocity, as tiers_track_torque_bc.yml).
+track:
+  base: tiers_track_bc_ppo.yml
+  observe: reference_own_velocity
