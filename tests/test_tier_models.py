@@ -6,8 +6,10 @@ current expert; they supersede the tiers run's), docs/results/tiers_turn_approac
 push_turn and approach at 2M steps, beside the tiers run's 500k rows) and the track tier's runs
 (the track task on random scenarios): docs/results/tiers_track/, tiers_track_sac/,
 tiers_track_sac_shared/, tiers_track_central/, tiers_track_5m/, tiers_track_central_5m/ and
-tiers_track_bc_ppo_5m/; and the randomized track run at 5M robot-steps, tiers_track_dr_5m/,
-against tiers_track_dr/."""
+tiers_track_bc_ppo_5m/; the randomized track run at 5M robot-steps, tiers_track_dr_5m/,
+against tiers_track_dr/; and the track tier in torque mode, tiers_track_torque/ (another action
+mode: its rows stay out of the tier's table, and the tier's committed model is velocity mode's)
+with what its clone reads, tiers_track_torque_ablation/."""
 
 from __future__ import annotations
 
@@ -17,6 +19,7 @@ import pathlib
 import re
 
 import pytest
+import yaml
 
 from envs.transport.families import DEFAULT_MAX_CYCLES
 from experiments import evaluate
@@ -86,21 +89,25 @@ def assert_anchors_reproduce(run: str, base: str, anchors: tuple[str, ...], epis
     again_rows = {key(row): row for row in _summary(run) if row["policy"] in anchors}
     before_rows = {key(row): row for row in _summary(base)}
     assert {policy for _, _, policy in again_rows} == set(anchors)
-    same_cpu = _cpu(base) == _cpu(run)
     for row_key, row in again_rows.items():
         (unit,) = row["units"]
         again, before = _episodes(run, unit), _episodes(base, unit)
         assert len(again) == len(before) == episodes
-        for a, b in zip(again, before):
-            where = (run, unit, a["seed"])
-            assert (a["seed"], a["success"]) == (b["seed"], b["success"]), where
-            if same_cpu:
-                exact = ("steps", "collisions", "final_goal_distance_m")
-                assert [a[k] for k in exact] == [b[k] for k in exact], where
-            else:
-                assert abs(int(a["steps"]) - int(b["steps"])) <= CROSS_CPU_STEPS * int(b["steps"]), where
-                assert abs(int(a["collisions"]) - int(b["collisions"])) <= CROSS_CPU_COLLISIONS, where
+        assert_same_episodes(again, before, _cpu(base) == _cpu(run), (run, unit))
         assert row["success_rate"] == before_rows[row_key]["success_rate"]
+
+
+def assert_same_episodes(again: list[dict], before: list[dict], same_cpu: bool, where: tuple) -> None:
+    """Two runs' episodes of one deterministic policy, seed by seed (assert_anchors_reproduce)."""
+    for a, b in zip(again, before, strict=True):
+        at = (*where, a["seed"])
+        assert (a["seed"], a["success"]) == (b["seed"], b["success"]), at
+        if same_cpu:
+            exact = ("steps", "collisions", "final_goal_distance_m")
+            assert [a[k] for k in exact] == [b[k] for k in exact], at
+        else:
+            assert abs(int(a["steps"]) - int(b["steps"])) <= CROSS_CPU_STEPS * int(b["steps"]), at
+            assert abs(int(a["collisions"]) - int(b["collisions"])) <= CROSS_CPU_COLLISIONS, at
 
 
 CROSS_CPU_STEPS = 0.01
@@ -167,6 +174,48 @@ def test_the_randomized_5m_track_run_fine_tunes_the_randomized_tier_s_units_and_
     assert after["units"] == before["units"] and after["seeds"] == before["seeds"] == [0, 1, 2]
     assert after["training_steps"] >= 5_000_000 and before["training_steps"] < 1_600_000
     assert_anchors_reproduce("tiers_track_dr_5m", "tiers_track_dr", ("expert",), 20)
+
+
+def test_the_torque_track_run_trains_the_track_tier_s_units_and_its_smc_is_the_expert_in_torque_mode():
+    """tiers_track_torque trained the track tier's bc_shared, bc_ppo_shared and ppo_shared units
+    (the same unit names, seeds and RL budgets) in torque mode, each network reading its
+    robot's own velocity as well. Its SMC row, the kinematic SMC and the adaptive ISMC on the
+    planner's references, is the expert in torque mode: the tiers run's expert on its first 20
+    random scenarios, run again (to the last bit where both were written on one kind of CPU)."""
+    config = yaml.safe_load((RESULTS / "tiers_track_torque" / "config.yml").read_text())
+    assert config["action_mode"] == "torque" and config["tasks"] == ["track"]
+    rows = {row["policy"]: row for row in _summary("tiers_track_torque")}
+    assert set(rows) == {"expert", "zero", "bc_shared", "bc_ppo_shared", "ppo_shared"}
+    assert {(row["scenario"], row["task"]) for row in rows.values()} == {("random", "track")}
+    velocity = {row["policy"]: row for row in _summary("tiers_track")}
+    for label in ("bc_shared", "bc_ppo_shared", "ppo_shared"):
+        assert rows[label]["units"] == velocity[label]["units"] and rows[label]["seeds"] == [0, 1, 2]
+    for label in ("bc_ppo_shared", "ppo_shared"):
+        assert rows[label]["training_steps"] == velocity[label]["training_steps"]
+    (expert,) = [row for row in _summary("tiers") if (row["scenario"], row["policy"]) == ("random", "expert")]
+    again, before = _episodes("tiers_track_torque", rows["expert"]["units"][0]), _episodes("tiers", expert["units"][0])
+    assert [int(row["seed"]) for row in again] == list(range(20))
+    assert_same_episodes(again, before[:20], _cpu("tiers") == _cpu("tiers_track_torque"), ("tiers_track_torque",))
+
+
+def test_the_torque_ablation_clones_the_torque_run_s_demonstrations_and_its_own_velocity_clone_is_that_run_s():
+    """tiers_track_torque_ablation clones each seed's demonstrations twice: bc_shared (the six
+    reference fields and the own velocity) is tiers_track_torque's unit of that name, so its
+    episodes and its SMC row's are that run's first five (to the last bit on one kind of CPU);
+    bc_shared_reference (the six fields alone) clones the very same demonstration steps."""
+    rows = {row["policy"]: row for row in _summary("tiers_track_torque_ablation")}
+    assert set(rows) == {"expert", "bc_shared", "bc_shared_reference"}
+    torque = {row["policy"]: row for row in _summary("tiers_track_torque")}
+    assert rows["bc_shared"]["units"] == torque["bc_shared"]["units"]
+    for seed in (0, 1, 2):
+        demos = [json.loads((RESULTS / "tiers_track_torque_ablation" / "training" / f"{label}-track-random-s{seed}.json")
+                            .read_text())["bc"]["demo_steps"] for label in ("bc_shared", "bc_shared_reference")]
+        assert demos[0] == demos[1], seed
+    same_cpu = _cpu("tiers_track_torque") == _cpu("tiers_track_torque_ablation")
+    for unit in rows["bc_shared"]["units"] + rows["expert"]["units"]:
+        again, before = _episodes("tiers_track_torque_ablation", unit), _episodes("tiers_track_torque", unit)
+        assert [int(row["seed"]) for row in again] == list(range(5))
+        assert_same_episodes(again, before[:5], same_cpu, ("tiers_track_torque_ablation", unit))
 
 
 def test_every_tier_has_one_committed_model_with_its_config():
