@@ -202,9 +202,9 @@ def main() -> None:
     args = parser.parse_args()
     if args.plot:
         plot(args.plot, args.seed)
-    from experiments.report import cpu_name
+    from experiments.machine import cpu_name, features_text
 
-    print(f"machine: {platform.node()} {cpu_name()}, python {platform.python_version()}")
+    print(f"machine: {platform.node()} {cpu_name()} ({features_text()}), python {platform.python_version()}")
     if args.scenarios > 0:
         pipeline(args.scenarios, args.seed)
     if args.track_resets > 0:

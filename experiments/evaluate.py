@@ -43,6 +43,10 @@ The JSON written to ``--out`` (all times in seconds, lengths in metres):
 * ``policy``, ``scenario``, ``action_mode``, ``seed``, ``command``, ``model`` (the ``--model``
   path or null) and ``task`` (a learned model's training task, ``transport`` or ``track``;
   null for the fixed policies);
+* ``machine``: what the episodes were computed on (``experiments.machine.machine_record``):
+  ``cpu`` (the CPU's model name), ``cpus`` and ``cpu_features`` (the CPU numba compiles for,
+  torch's CPU capability and numpy's dispatch target). Results are bit for bit the same only
+  where these agree (docs/results.md#determinism-across-cpus);
 * with ``--randomization NAME`` only (domain randomization, a preset of
   ``envs.transport.randomization.RANDOMIZATION_PRESETS``: ``default``): ``randomization`` (the
   name) at the top, and per episode ``randomization``, the episode's drawn true values (the
@@ -94,6 +98,8 @@ from envs.files import progress_bar
 from envs.transport.env import ACTION_MODES
 from envs.transport.randomization import RANDOMIZATION_PRESETS
 from envs.transport.scenario_spec import ScenarioSpecError, resolve_scenario
+
+from .machine import machine_record
 
 FIXED_POLICIES = ("expert", "random", "forward", "zero")
 """Policies that do not learn (no model, no task): the paper's expert and the anchors of
@@ -297,7 +303,7 @@ def evaluate(policy_name: str | None, scenario: str, episodes: int, seed: int, a
     env.close()
     results = {"policy": policy_name, "scenario": scenario, "action_mode": action_mode, "seed": seed,
                "model": None if model is None else str(model),
-               "task": getattr(getattr(policy, "config", None), "task", None)}
+               "task": getattr(getattr(policy, "config", None), "task", None), "machine": machine_record()}
     if randomization is not None:
         results["randomization"] = randomization
     results.update(summarise(per_episode))

@@ -2,9 +2,9 @@
 folder (``experiments.run`` calls ``write_report`` after the summary).
 
 The report holds the config's name and description, the command, the timing and backend (``timing.json``
-when an earlier session wrote it; ``experiments.run`` appends it after the report), the machine,
-the summary table (one line per row of ``summary.json``, grouped by scenario and task), and the
-plots with a line on how to read each:
+when an earlier session wrote it; ``experiments.run`` appends it after the report), the machine
+and its CPU features (``experiments.machine``), the summary table (one line per row of
+``summary.json``, grouped by scenario and task), and the plots with a line on how to read each:
 
 * ``learning_<scenario>_<task>.png``: SB3's periodic evaluations during training
   (``models/<unit>/eval/evaluations.npz``): success rate and mean return against timesteps,
@@ -28,12 +28,9 @@ the files under ``plots/``.
 from __future__ import annotations
 
 import dataclasses
-import functools
 import io
 import json
-import os
 import pathlib
-import platform
 import re
 import time
 
@@ -43,6 +40,7 @@ from envs.files import atomic_write
 from envs.transport.palette import ROBOT_COLOURS
 
 from .evaluate import FIXED_POLICIES
+from .machine import features_text, machine_line
 from .plots import draw_outline, draw_world, figure_module, frame_arena, object_outline, role_name
 
 POLICY_COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:pink", "tab:olive",
@@ -114,7 +112,8 @@ def _markdown(exp, run_dir: pathlib.Path, rows: list[dict], sections: list[Secti
     lines.append(f"* Command: `{command.strip()}`" if command else "* Command: (no command.txt)")
     lines.append(f"* Run folder: `{run_dir}`")
     lines += _timing_lines(run_dir)
-    lines.append(f"* Machine: {_machine()}")
+    lines.append(f"* Machine: {machine_line()}")
+    lines.append(f"* CPU features: {features_text()} (experiments/machine.py)")
     lines.append(f"* Software: {_versions()}")
     lines.append(f"* Action mode: {exp.action_mode}; training seeds: {', '.join(map(str, exp.training_seeds))}")
     if exp.randomization is not None:
@@ -228,29 +227,6 @@ def _timing_lines(run_dir: pathlib.Path) -> list[str]:
     else:
         lines.append("* Wall time: not recorded (timing.json is written when the units are done)")
     return lines
-
-
-@functools.cache
-def cpu_name() -> str:
-    """The CPU's model name (``/proc/cpuinfo``; elsewhere ``platform``'s processor or machine),
-    as the report's machine line gives it. Results are bit for bit the same on the same kind of
-    CPU; on another kind they can differ in the last bits (measured: Intel Xeon against AMD EPYC;
-    the cause is not pinned down: likeliest, numpy's AVX-512 kernels for sin, cos and arctan2,
-    which the AMD CPU lacks), which a long contact-rich episode can amplify
-    (docs/results.md#determinism-across-cpus). Read once per process: the tests ask for it
-    for every float they compare."""
-    cpu = platform.processor() or platform.machine()
-    try:
-        for line in pathlib.Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return cpu
-
-
-def _machine() -> str:
-    return f"{cpu_name()}, {os.cpu_count()} CPUs, {platform.system()} {platform.release()}, Python {platform.python_version()}"
 
 
 def _versions() -> str:

@@ -27,7 +27,7 @@ import pathlib
 import pytest
 
 from experiments.evaluate import evaluate
-from experiments.report import cpu_name
+from experiments.machine import cpu_name
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "docs" / "results"

@@ -16,10 +16,11 @@ from envs import transport_v1
 from envs.transport.env import ACTION_MODES
 from envs.transport.params import PAPER_ROBOT
 from experiments import evaluate
+from experiments.machine import machine_record
 
 TOP = {"episodes", "success_rate", "mean_goal_distance_covered", "mean_episode_time_s", "mean_tracking_rmse_m", "max_tracking_error_m",
        "mean_reference_rmse_m", "collisions", "mean_control_ms", "mean_phase_time_s", "per_episode", "policy", "scenario",
-       "action_mode", "seed", "command", "model", "task"}
+       "action_mode", "seed", "command", "model", "task", "machine"}
 EPISODE = {"seed", "scenario", "kind", "obstacles", "bends", "success", "episode_time_s", "steps", "initial_goal_distance_m",
            "final_goal_distance_m", "goal_distance_covered",
            "tracking_rmse_m", "max_tracking_error_m", "reference_rmse_m", "collisions", "mean_control_ms", "replans",
@@ -44,6 +45,7 @@ def test_expert_results_follow_the_schema(tmp_path):
     ep = res["per_episode"][0]
     assert set(ep) == EPISODE
     assert ep["success"] is True and res["success_rate"] == 1.0
+    assert res["machine"] == machine_record() and set(res["machine"]["cpu_features"]) == {"numba", "torch", "numpy"}
     # with the load feed-forward the push is tracked to a fraction of a millimetre (5 mm without it)
     assert 0 < res["mean_tracking_rmse_m"] < 0.002 and res["max_tracking_error_m"] >= res["mean_tracking_rmse_m"]
     # over approach and transport: the full-speed approach lags its reference more than the push

@@ -21,6 +21,7 @@ import yaml
 from baselines.train import load_hyperparams
 from experiments import run as runner
 from experiments.config import ConfigError, load_config
+from experiments.machine import features_text, machine_line
 from experiments.summary import SUMMARY_KEYS, summary_rows, t_interval, wilson_interval
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
@@ -160,7 +161,8 @@ def test_tiny_config_end_to_end_and_a_report_that_survives_missing_files(tmp_pat
         assert width >= 300 and height >= 200 and (out / "plots" / name).stat().st_size > 10_000, name
     report = (out / "REPORT.md").read_text()
     assert "# Experiment `tiny`" in report and "The test suite's end-to-end run." in report
-    assert f"--out {out}" in report and "CPUs" in report and "Python " in report
+    assert f"--out {out}" in report and f"* Machine: {machine_line()}\n" in report and "Python " in report
+    assert f"* CPU features: {features_text()} (experiments/machine.py)\n" in report
     table = [line for line in report.splitlines() if re.match(r"\| (expert|random|ppo) \|", line)]
     assert len(table) == len(rows)
     assert "| expert | paper_convex | transport | 1.00 [" in report
@@ -464,6 +466,16 @@ def test_shipped_configs_are_valid():
     assert (reference.name, reference.wrapper, reference.hyperparams) == (
         policies["bc_shared"].name, policies["bc_shared"].wrapper, policies["bc_shared"].hyperparams)
     assert reference.budget("random") == torque.policies[2].budget("random")
+    # ... and its ppo_shared at the 5M robot-steps: the torque tier and SMC + ISMC anchor,
+    # the torque row's hyperparameters but for the evaluations' and checkpoints' spacing
+    torque_long, torque_long_row, torque_long_hp = _track_run("tiers_track_torque_5m", torque, "ppo_shared")
+    assert torque_long.policies[0] == torque.policies[0] and torque_long.randomization is None
+    torque_ppo = torque.policies[4]
+    assert torque_long_row.budget("random") == 5_000_000
+    assert (torque_long_row.name, torque_long_row.wrapper) == (torque_ppo.name, torque_ppo.wrapper)
+    torque_ppo_hp = load_hyperparams(torque_ppo.name, "track", torque_ppo.wrapper, torque_ppo.hyperparams)
+    assert _except(spacing, torque_long_hp) == _except(spacing, torque_ppo_hp)
+    assert [torque_long_hp[k] for k in spacing] == [long_hp[k] for k in spacing] == [1_000_000] * 2
     full = runner.load_config(REPO / "experiments" / "configs" / "full.yaml")
     labels = {p.label: p for p in full.policies}
     assert set(labels) == {"expert", "random", "ppo", "ppo_shared", "sac", "td3", "bc", "bc_ppo"}

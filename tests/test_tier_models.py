@@ -23,7 +23,7 @@ import yaml
 
 from envs.transport.families import DEFAULT_MAX_CYCLES
 from experiments import evaluate
-from experiments.report import cpu_name
+from experiments.machine import cpu_name, features_text
 
 RESULTS = pathlib.Path(__file__).resolve().parents[1] / "docs" / "results"
 TIERS = RESULTS / "tiers"
@@ -56,16 +56,24 @@ def tier_rows() -> list[tuple[str, dict]]:
     return [("track" if row["task"] == "track" else row["scenario"], row) for row in rows]
 
 
-def _cpu(run: str) -> str:
-    """The CPU the run's REPORT.md was written on (its machine line)."""
-    (cpu,) = re.findall(r"^\* Machine: (.*), \d+ CPUs, ", (RESULTS / run / "REPORT.md").read_text(), flags=re.M)
-    return cpu
+def _cpu(run: str) -> tuple[str, str | None]:
+    """The CPU the run's REPORT.md was written on: its machine line's name and its CPU-features
+    line (None in the reports written before experiments.machine recorded them)."""
+    text = (RESULTS / run / "REPORT.md").read_text()
+    (name,) = re.findall(r"^\* Machine: (.*), \d+ CPUs, ", text, flags=re.M)
+    features = re.findall(r"^\* CPU features: (.*) \(experiments/machine\.py\)$", text, flags=re.M)
+    return name, (features[0] if features else None)
+
+
+def _same_cpu(one: tuple[str, str | None], other: tuple[str, str | None]) -> bool:
+    """Whether two machines are the same kind of CPU (experiments.machine): the same name, and
+    the same features where both recorded them. Only then are episodes the same to the last bit."""
+    return one[0] == other[0] and (None in (one[1], other[1]) or one[1] == other[1])
 
 
 def _written_here(run: str) -> bool:
-    """Whether the run was written on this kind of CPU: only then are its episodes reproducible
-    to the last bit (experiments.report.cpu_name)."""
-    return _cpu(run) == cpu_name()
+    """Whether the run was written on this kind of CPU (``_same_cpu``)."""
+    return _same_cpu(_cpu(run), (cpu_name(), features_text()))
 
 
 def _episodes(run: str, unit: str) -> list[dict]:
@@ -93,7 +101,7 @@ def assert_anchors_reproduce(run: str, base: str, anchors: tuple[str, ...], epis
         (unit,) = row["units"]
         again, before = _episodes(run, unit), _episodes(base, unit)
         assert len(again) == len(before) == episodes
-        assert_same_episodes(again, before, _cpu(base) == _cpu(run), (run, unit))
+        assert_same_episodes(again, before, _same_cpu(_cpu(base), _cpu(run)), (run, unit))
         assert row["success_rate"] == before_rows[row_key]["success_rate"]
 
 
@@ -195,7 +203,7 @@ def test_the_torque_track_run_trains_the_track_tier_s_units_and_its_smc_is_the_e
     (expert,) = [row for row in _summary("tiers") if (row["scenario"], row["policy"]) == ("random", "expert")]
     again, before = _episodes("tiers_track_torque", rows["expert"]["units"][0]), _episodes("tiers", expert["units"][0])
     assert [int(row["seed"]) for row in again] == list(range(20))
-    assert_same_episodes(again, before[:20], _cpu("tiers") == _cpu("tiers_track_torque"), ("tiers_track_torque",))
+    assert_same_episodes(again, before[:20], _same_cpu(_cpu("tiers"), _cpu("tiers_track_torque")), ("tiers_track_torque",))
 
 
 def test_the_torque_ablation_clones_the_torque_run_s_demonstrations_and_its_own_velocity_clone_is_that_run_s():
@@ -211,11 +219,34 @@ def test_the_torque_ablation_clones_the_torque_run_s_demonstrations_and_its_own_
         demos = [json.loads((RESULTS / "tiers_track_torque_ablation" / "training" / f"{label}-track-random-s{seed}.json")
                             .read_text())["bc"]["demo_steps"] for label in ("bc_shared", "bc_shared_reference")]
         assert demos[0] == demos[1], seed
-    same_cpu = _cpu("tiers_track_torque") == _cpu("tiers_track_torque_ablation")
+    same_cpu = _same_cpu(_cpu("tiers_track_torque"), _cpu("tiers_track_torque_ablation"))
     for unit in rows["bc_shared"]["units"] + rows["expert"]["units"]:
         again, before = _episodes("tiers_track_torque_ablation", unit), _episodes("tiers_track_torque", unit)
         assert [int(row["seed"]) for row in again] == list(range(5))
         assert_same_episodes(again, before[:5], same_cpu, ("tiers_track_torque_ablation", unit))
+
+
+def test_the_torque_5m_run_trains_the_torque_run_s_ppo_units_longer_and_its_smc_row_is_that_run_s():
+    """tiers_track_torque_5m: tiers_track_torque's ppo_shared units (the same seeds, torque mode,
+    the same network inputs) trained for 5M robot-steps, and its SMC row the torque run's, run
+    again on its 20 scenarios (to the last bit on one kind of CPU)."""
+    config = yaml.safe_load((RESULTS / "tiers_track_torque_5m" / "config.yml").read_text())
+    assert config["action_mode"] == "torque" and config["tasks"] == ["track"]
+    rows = {row["policy"]: row for row in _summary("tiers_track_torque_5m")}
+    assert set(rows) == {"expert", "ppo_shared"}
+    torque = {row["policy"]: row for row in _summary("tiers_track_torque")}
+    assert rows["ppo_shared"]["units"] == torque["ppo_shared"]["units"] and rows["ppo_shared"]["seeds"] == [0, 1, 2]
+    assert rows["ppo_shared"]["training_steps"] == 5_001_216 > torque["ppo_shared"]["training_steps"]
+    for unit in rows["ppo_shared"]["units"]:
+        trained = json.loads((RESULTS / "tiers_track_torque_5m" / "training" / f"{unit}.json").read_text())
+        assert (trained["action_mode"], trained["task"], trained["wrapper"], trained["timesteps"]) == (
+            "torque", "track", "shared", 5_001_216)
+    (unit,) = rows["expert"]["units"]
+    again, before = _episodes("tiers_track_torque_5m", unit), _episodes("tiers_track_torque", unit)
+    assert [int(row["seed"]) for row in again] == list(range(20))
+    same_cpu = _same_cpu(_cpu("tiers_track_torque"), _cpu("tiers_track_torque_5m"))
+    assert_same_episodes(again, before, same_cpu, ("tiers_track_torque_5m", unit))
+    assert rows["expert"]["success_rate"] == torque["expert"]["success_rate"]
 
 
 def test_every_tier_has_one_committed_model_with_its_config():
