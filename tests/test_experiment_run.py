@@ -466,16 +466,19 @@ def test_shipped_configs_are_valid():
     assert (reference.name, reference.wrapper, reference.hyperparams) == (
         policies["bc_shared"].name, policies["bc_shared"].wrapper, policies["bc_shared"].hyperparams)
     assert reference.budget("random") == torque.policies[2].budget("random")
-    # ... and its ppo_shared at the issue's 5M robot-steps: the torque tier and SMC + ISMC anchor,
-    # the torque row's hyperparameters but for the evaluations' and checkpoints' spacing
-    torque_long, torque_long_row, torque_long_hp = _track_run("tiers_track_torque_5m", torque, "ppo_shared")
-    assert torque_long.policies[0] == torque.policies[0] and torque_long.randomization is None
-    torque_ppo = torque.policies[4]
-    assert torque_long_row.budget("random") == 5_000_000
-    assert (torque_long_row.name, torque_long_row.wrapper) == (torque_ppo.name, torque_ppo.wrapper)
-    torque_ppo_hp = load_hyperparams(torque_ppo.name, "track", torque_ppo.wrapper, torque_ppo.hyperparams)
-    assert _except(spacing, torque_long_hp) == _except(spacing, torque_ppo_hp)
-    assert [torque_long_hp[k] for k in spacing] == [long_hp[k] for k in spacing] == [1_000_000] * 2
+    # ... and its ppo_shared and bc_ppo_shared at the issue's 5M robot-steps, each a run of its own:
+    # the torque tier and SMC + ISMC anchor, the torque row's hyperparameters but for the
+    # evaluations' and checkpoints' spacing (the velocity-mode 5M runs')
+    torque_rows = {p.label: p for p in torque.policies}
+    for name, label, velocity_hp in (("tiers_track_torque_5m", "ppo_shared", long_hp),
+                                     ("tiers_track_torque_bc_ppo_5m", "bc_ppo_shared", bc_long_hp)):
+        at_5m, row, hp = _track_run(name, torque, label)
+        assert at_5m.policies[0] == torque.policies[0] and at_5m.randomization is None
+        at_1_5m = torque_rows[label]
+        assert row.budget("random") == 5_000_000 and (row.name, row.wrapper) == (at_1_5m.name, at_1_5m.wrapper)
+        hp_1_5m = load_hyperparams(at_1_5m.name, "track", at_1_5m.wrapper, at_1_5m.hyperparams)
+        assert _except(spacing, hp) == _except(spacing, hp_1_5m), name
+        assert [hp[k] for k in spacing] == [velocity_hp[k] for k in spacing] == [1_000_000] * 2, name
     full = runner.load_config(REPO / "experiments" / "configs" / "full.yaml")
     labels = {p.label: p for p in full.policies}
     assert set(labels) == {"expert", "random", "ppo", "ppo_shared", "sac", "td3", "bc", "bc_ppo"}

@@ -249,6 +249,34 @@ def test_the_torque_5m_run_trains_the_torque_run_s_ppo_units_longer_and_its_smc_
     assert rows["expert"]["success_rate"] == torque["expert"]["success_rate"]
 
 
+def test_the_torque_bc_ppo_5m_run_fine_tunes_the_torque_run_s_clones_longer_and_its_smc_row_is_that_run_s():
+    """tiers_track_torque_bc_ppo_5m: tiers_track_torque's bc_ppo_shared units trained for 5M
+    robot-steps of PPO. On one kind of CPU they clone the very demonstrations that run's clones
+    did (seed by seed: the same steps and the same clone's validation losses), and its SMC row
+    is that run's."""
+    run = "tiers_track_torque_bc_ppo_5m"
+    config = yaml.safe_load((RESULTS / run / "config.yml").read_text())
+    assert config["action_mode"] == "torque" and config["tasks"] == ["track"]
+    rows = {row["policy"]: row for row in _summary(run)}
+    assert set(rows) == {"expert", "bc_ppo_shared"}
+    torque = {row["policy"]: row for row in _summary("tiers_track_torque")}
+    assert rows["bc_ppo_shared"]["units"] == torque["bc_ppo_shared"]["units"]
+    assert rows["bc_ppo_shared"]["training_steps"] == 5_001_216 > torque["bc_ppo_shared"]["training_steps"]
+    same_cpu = _same_cpu(_cpu("tiers_track_torque"), _cpu(run))
+    for unit in rows["bc_ppo_shared"]["units"]:
+        trained = json.loads((RESULTS / run / "training" / f"{unit}.json").read_text())
+        before = json.loads((RESULTS / "tiers_track_torque" / "training" / f"{unit}.json").read_text())
+        assert (trained["action_mode"], trained["task"], trained["wrapper"], trained["timesteps"]) == (
+            "torque", "track", "shared", 5_001_216)
+        if same_cpu:  # the same demonstrations and the same clone: every figure but the wall times
+            clone = lambda bc: {k: v for k, v in bc.items() if not k.endswith("_s")}
+            assert clone(trained["bc"]) == clone(before["bc"]) and "demo_steps" in clone(before["bc"]), unit
+    (unit,) = rows["expert"]["units"]
+    again, before = _episodes(run, unit), _episodes("tiers_track_torque", unit)
+    assert [int(row["seed"]) for row in again] == list(range(20))
+    assert_same_episodes(again, before, same_cpu, (run, unit))
+
+
 def test_every_tier_has_one_committed_model_with_its_config():
     summary = tier_rows()
     tiers = {tier for tier, _ in summary}
