@@ -448,8 +448,10 @@ def test_shipped_configs_are_valid():
         "torque", track.scenarios, track.tasks, track.training_seeds, track.randomization)
     assert [p.label for p in torque.policies] == ["expert", "zero", "bc_shared", "bc_ppo_shared", "ppo_shared"]
     assert torque.policies[:2] == track.policies[:2]
+    torque_rows = {p.label: p for p in torque.policies}
+    torque_resolved = {p.label: load_hyperparams(p.name, "track", p.wrapper, p.hyperparams) for p in torque.policies[2:]}
     for row in torque.policies[2:]:
-        hp = load_hyperparams(row.name, "track", row.wrapper, row.hyperparams)
+        hp = torque_resolved[row.label]
         assert hp["observe"] == "reference_own_velocity"
         assert _except(("observe",), hp) == _except(("observe",), resolved[row.label])
         velocity = policies[row.label]
@@ -469,15 +471,13 @@ def test_shipped_configs_are_valid():
     # ... and its ppo_shared and bc_ppo_shared at the issue's 5M robot-steps, each a run of its own:
     # the torque tier and SMC + ISMC anchor, the torque row's hyperparameters but for the
     # evaluations' and checkpoints' spacing (the velocity-mode 5M runs')
-    torque_rows = {p.label: p for p in torque.policies}
     for name, label, velocity_hp in (("tiers_track_torque_5m", "ppo_shared", long_hp),
                                      ("tiers_track_torque_bc_ppo_5m", "bc_ppo_shared", bc_long_hp)):
         at_5m, row, hp = _track_run(name, torque, label)
         assert at_5m.policies[0] == torque.policies[0] and at_5m.randomization is None
         at_1_5m = torque_rows[label]
         assert row.budget("random") == 5_000_000 and (row.name, row.wrapper) == (at_1_5m.name, at_1_5m.wrapper)
-        hp_1_5m = load_hyperparams(at_1_5m.name, "track", at_1_5m.wrapper, at_1_5m.hyperparams)
-        assert _except(spacing, hp) == _except(spacing, hp_1_5m), name
+        assert _except(spacing, hp) == _except(spacing, torque_resolved[label]), name
         assert [hp[k] for k in spacing] == [velocity_hp[k] for k in spacing] == [1_000_000] * 2, name
     full = runner.load_config(REPO / "experiments" / "configs" / "full.yaml")
     labels = {p.label: p for p in full.policies}

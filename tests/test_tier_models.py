@@ -226,55 +226,32 @@ def test_the_torque_ablation_clones_the_torque_run_s_demonstrations_and_its_own_
         assert_same_episodes(again, before[:5], same_cpu, ("tiers_track_torque_ablation", unit))
 
 
-def test_the_torque_5m_run_trains_the_torque_run_s_ppo_units_longer_and_its_smc_row_is_that_run_s():
-    """tiers_track_torque_5m: tiers_track_torque's ppo_shared units (the same seeds, torque mode,
-    the same network inputs) trained for 5M robot-steps, and its SMC row the torque run's, run
-    again on its 20 scenarios (to the last bit on one kind of CPU)."""
-    config = yaml.safe_load((RESULTS / "tiers_track_torque_5m" / "config.yml").read_text())
-    assert config["action_mode"] == "torque" and config["tasks"] == ["track"]
-    rows = {row["policy"]: row for row in _summary("tiers_track_torque_5m")}
-    assert set(rows) == {"expert", "ppo_shared"}
-    torque = {row["policy"]: row for row in _summary("tiers_track_torque")}
-    assert rows["ppo_shared"]["units"] == torque["ppo_shared"]["units"] and rows["ppo_shared"]["seeds"] == [0, 1, 2]
-    assert rows["ppo_shared"]["training_steps"] == 5_001_216 > torque["ppo_shared"]["training_steps"]
-    for unit in rows["ppo_shared"]["units"]:
-        trained = json.loads((RESULTS / "tiers_track_torque_5m" / "training" / f"{unit}.json").read_text())
-        assert (trained["action_mode"], trained["task"], trained["wrapper"], trained["timesteps"]) == (
-            "torque", "track", "shared", 5_001_216)
-    (unit,) = rows["expert"]["units"]
-    again, before = _episodes("tiers_track_torque_5m", unit), _episodes("tiers_track_torque", unit)
-    assert [int(row["seed"]) for row in again] == list(range(20))
-    same_cpu = _same_cpu(_cpu("tiers_track_torque"), _cpu("tiers_track_torque_5m"))
-    assert_same_episodes(again, before, same_cpu, ("tiers_track_torque_5m", unit))
-    assert rows["expert"]["success_rate"] == torque["expert"]["success_rate"]
-
-
-def test_the_torque_bc_ppo_5m_run_fine_tunes_the_torque_run_s_clones_longer_and_its_smc_row_is_that_run_s():
-    """tiers_track_torque_bc_ppo_5m: tiers_track_torque's bc_ppo_shared units trained for 5M
-    robot-steps of PPO. On one kind of CPU they clone the very demonstrations that run's clones
-    did (seed by seed: the same steps and the same clone's validation losses), and its SMC row
-    is that run's."""
-    run = "tiers_track_torque_bc_ppo_5m"
+@pytest.mark.parametrize("run,label", [("tiers_track_torque_5m", "ppo_shared"),
+                                       ("tiers_track_torque_bc_ppo_5m", "bc_ppo_shared")])
+def test_a_torque_5m_run_trains_the_torque_run_s_units_longer_and_its_smc_row_is_that_run_s(run, label):
+    """tiers_track_torque_5m and tiers_track_torque_bc_ppo_5m: tiers_track_torque's ppo_shared
+    and bc_ppo_shared units (the same seeds, torque mode, the same network inputs) trained for
+    5M robot-steps of RL. On one kind of CPU a BC -> PPO unit clones the very demonstrations
+    that run's did (seed by seed: the same steps and the same clone's validation losses), and
+    the SMC row is that run's, run again on its 20 scenarios (assert_anchors_reproduce)."""
     config = yaml.safe_load((RESULTS / run / "config.yml").read_text())
     assert config["action_mode"] == "torque" and config["tasks"] == ["track"]
     rows = {row["policy"]: row for row in _summary(run)}
-    assert set(rows) == {"expert", "bc_ppo_shared"}
+    assert set(rows) == {"expert", label}
     torque = {row["policy"]: row for row in _summary("tiers_track_torque")}
-    assert rows["bc_ppo_shared"]["units"] == torque["bc_ppo_shared"]["units"]
-    assert rows["bc_ppo_shared"]["training_steps"] == 5_001_216 > torque["bc_ppo_shared"]["training_steps"]
+    assert rows[label]["units"] == torque[label]["units"] and rows[label]["seeds"] == [0, 1, 2]
+    assert rows[label]["training_steps"] == 5_001_216 > torque[label]["training_steps"]
     same_cpu = _same_cpu(_cpu("tiers_track_torque"), _cpu(run))
-    for unit in rows["bc_ppo_shared"]["units"]:
+    for unit in rows[label]["units"]:
         trained = json.loads((RESULTS / run / "training" / f"{unit}.json").read_text())
         before = json.loads((RESULTS / "tiers_track_torque" / "training" / f"{unit}.json").read_text())
         assert (trained["action_mode"], trained["task"], trained["wrapper"], trained["timesteps"]) == (
             "torque", "track", "shared", 5_001_216)
-        if same_cpu:  # the same demonstrations and the same clone: every figure but the wall times
+        assert ("bc" in trained) == ("bc" in before) == (label == "bc_ppo_shared"), unit
+        if "bc" in before and same_cpu:  # the same demonstrations and clone: every figure but the wall times
             clone = lambda bc: {k: v for k, v in bc.items() if not k.endswith("_s")}
             assert clone(trained["bc"]) == clone(before["bc"]) and "demo_steps" in clone(before["bc"]), unit
-    (unit,) = rows["expert"]["units"]
-    again, before = _episodes(run, unit), _episodes("tiers_track_torque", unit)
-    assert [int(row["seed"]) for row in again] == list(range(20))
-    assert_same_episodes(again, before, same_cpu, (run, unit))
+    assert_anchors_reproduce(run, "tiers_track_torque", ("expert",), 20)
 
 
 def test_every_tier_has_one_committed_model_with_its_config():
