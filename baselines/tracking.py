@@ -55,8 +55,17 @@ class TrackingWeights:
     reference_hold: float | None = None
     """Training option: the reference generator's ``ExpertParams.reference_hold`` [m] (its
     clock stops while a robot lags by more). None: the paper's time-indexed references."""
+    held_bonus: bool = True
+    """Training option, with ``reference_hold``: whether the bonus is paid on a step that ends
+    with some robot farther than ``reference_hold`` from its reference (a step on which the
+    references wait). False: no robot gets the bonus on such a step, so a team cannot collect
+    it for a whole episode by keeping one robot just far enough behind for the references to
+    wait (docs/results.md, the centralized PPO at 5M robot-steps). The penalties are paid
+    either way; without ``reference_hold`` it changes nothing."""
 
     def __post_init__(self) -> None:
+        if not isinstance(self.held_bonus, bool):
+            raise ValueError(f"TrackingWeights.held_bonus must be a bool, got {self.held_bonus!r}")
         for name in ("position", "heading", "bonus", "scale", "terminate_distance", "reference_hold"):
             value = getattr(self, name)
             if value is None and name in ("terminate_distance", "reference_hold"):
@@ -69,30 +78,45 @@ class TrackingWeights:
 
     def for_evaluation(self) -> TrackingWeights:
         """The same reward without the training options."""
-        return dataclasses.replace(self, terminate_distance=None, reference_hold=None)
+        return dataclasses.replace(self, terminate_distance=None, reference_hold=None, held_bonus=True)
 
     def expert(self, params: ExpertParams) -> ExpertParams:
         """``params`` with this task's ``reference_hold`` (unchanged when it is None)."""
         return params if self.reference_hold is None else dataclasses.replace(params, reference_hold=self.reference_hold)
 
-    def penalized(self, reward, position, heading):
+    def penalized(self, reward, position, heading, withheld=False):
         """The ``track`` reward: ``reward`` (the team reward) minus ``position`` x the position
         error [m] minus ``heading`` x the heading error [rad], plus ``bonus`` x
-        exp(-(position / scale)^2) when the bonus is on; scalars or arrays alike (the same
-        float operations in the same order, so one world and a batch agree bit for bit)."""
+        exp(-(position / scale)^2) when the bonus is on and not ``withheld`` (a bool, or an
+        array shaped as ``position``: ``withheld(errors)`` of the team's errors); scalars or
+        arrays alike (the same float operations in the same order, so one world and a batch
+        agree bit for bit)."""
         out = reward - self.position * position - self.heading * heading
         if self.bonus:  # math.exp per entry: NumPy's vectorised exp may differ in the last bit
             gauss = np.array([math.exp(-((float(e) / self.scale) ** 2)) for e in np.ravel(position)])
-            out = out + self.bonus * (gauss.reshape(np.shape(position)) if np.ndim(position) else gauss[0])
+            term = self.bonus * (gauss.reshape(np.shape(position)) if np.ndim(position) else gauss[0])
+            out = out + (np.where(withheld, 0.0, term) if np.any(withheld) else term)
         return out
+
+    def withheld(self, position) -> bool | np.ndarray:
+        """Whether the step's bonus is withheld from every robot (``held_bonus`` False): some
+        robot's ``position`` error (last axis, [m]) beyond ``reference_hold``, the step on which
+        the references wait. Always False with ``held_bonus`` True or without ``reference_hold``."""
+        return _beyond(position, None if self.held_bonus else self.reference_hold)
 
     def lost(self, position) -> bool | np.ndarray:
         """Whether the step ends the episode early: some robot's ``position`` error (last axis,
         [m]) beyond ``terminate_distance`` (always False when it is None)."""
-        if self.terminate_distance is None:
-            return np.zeros(np.shape(position)[:-1], dtype=bool) if np.ndim(position) > 1 else False
-        far = np.any(np.asarray(position) > self.terminate_distance, axis=-1)
-        return far if np.ndim(position) > 1 else bool(far)
+        return _beyond(position, self.terminate_distance)
+
+
+def _beyond(position, limit: float | None) -> bool | np.ndarray:
+    """Whether some entry of ``position`` (last axis) exceeds ``limit``: a bool for one world's
+    (3,) errors, an (N,) bool array for (N, 3); always False when ``limit`` is None."""
+    if limit is None:
+        return np.zeros(np.shape(position)[:-1], dtype=bool) if np.ndim(position) > 1 else False
+    far = np.any(np.asarray(position) > limit, axis=-1)
+    return far if np.ndim(position) > 1 else bool(far)
 
 
 def reference_bounds(p) -> np.ndarray:
@@ -218,7 +242,8 @@ class TrackingParallelEnv(ParallelEnv):
 
     Reward per agent: the base team reward minus ``weights.position`` x its position error [m]
     minus ``weights.heading`` x its heading error [rad], both to the reference of the new step,
-    plus ``weights.bonus`` x exp(-(error / ``weights.scale``)^2) (``TrackingWeights.penalized``).
+    plus ``weights.bonus`` x exp(-(error / ``weights.scale``)^2) (``TrackingWeights.penalized``;
+    withheld from every agent on a waiting step with ``weights.held_bonus`` False).
     ``infos[a]`` adds ``tracking_error_m`` [m] and ``heading_error_rad`` [rad] (that agent's) and
     ``phase_index`` (int: the planner's phase as its index in ``controllers.expert.PHASES``), so
     every info entry stays a flat number, as in the base env.
@@ -283,9 +308,10 @@ class TrackingParallelEnv(ParallelEnv):
         obs, rewards, terminations, truncations, infos = self.env.step(actions)
         self.agents = list(self.env.agents)
         obs, position, heading = self._augment(obs, infos)
+        withheld = self.weights.withheld(position)
         for i, a in enumerate(self.possible_agents):
             if a in rewards:
-                rewards[a] = float(self.weights.penalized(rewards[a], position[i], heading[i]))
+                rewards[a] = float(self.weights.penalized(rewards[a], position[i], heading[i], withheld))
         if self.weights.terminate_distance is not None:
             lost = self.weights.lost(position) and bool(self.agents)  # an episode still running
             for a in infos:

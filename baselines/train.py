@@ -16,10 +16,11 @@ style; ``--hyperparams`` names another file of the same form). Each task's entry
 ``n_envs``, ``eval_freq`` and ``checkpoint_freq`` (in timesteps), ``eval_episodes``, ``model``
 (the SB3 constructor's keyword arguments), ``bc`` (``bc.BCParams`` fields) and
 ``demo_steps``/``demo_noise`` for the cloning algorithms, ``normalize`` (below) and ``shared``
-(overrides for ``--wrapper shared``). Unknown keys are errors. ``--n-envs N`` overrides
-``n_envs`` (the training games; the resolved value is saved in config.yml). ``eval_episodes``
-defaults to ``EVAL_EPISODES`` (10, the value of every built-in file); smaller values are
-accepted (quick configurations and tests use 1 or 2).
+(overrides for ``--wrapper shared``, merged on top of the entry as an entry is on its ``base``:
+below). Unknown keys are errors. ``--n-envs N`` overrides ``n_envs`` (the training games; the
+resolved value is saved in config.yml). ``eval_episodes`` defaults to ``EVAL_EPISODES`` (10,
+the value of every built-in file); smaller values are accepted (quick configurations and tests
+use 1 or 2).
 
 ``base`` (a path, relative to the file that names it): the entry extends the same task's entry
 of that file, its own keys merged on top. Mappings merge key by key, at any depth (``model``,
@@ -48,8 +49,9 @@ Not for bc and bc_ppo (the clone is fitted on raw observations).
 ``baselines.tracking.TrackingWeights`` fields, the task's reward (``position``, ``heading``,
 ``bonus``, ``scale``) and training options (``terminate_distance``: end an episode when a robot
 strays that far from its reference; ``reference_hold``: a reference that waits for a lagging
-robot). The training envs get all of it; the evaluation env the reward only, so training-time
-evaluations, like ``experiments.evaluate``, run the task as it is defined.
+robot; ``held_bonus``: false withholds the bonus while it waits). The training envs get all
+of it; the evaluation env the reward only, so training-time evaluations, like
+``experiments.evaluate``, run the task as it is defined.
 
 ``reward_split`` (default ``team``): the env's ``reward_split``; ``robot`` (the shared wrapper
 only) gives each robot's row its own share of the reward (``TransportEnv``'s Rewards).
@@ -201,11 +203,7 @@ def load_hyperparams(algo: str, task: str, wrapper: str, path: os.PathLike | Non
         if unknown:
             raise ConfigError(f"{path}: unknown key {sorted(unknown)[0]!r} in {task}.shared (base and shared belong "
                               "in the task's entry)")
-        for key, value in shared.items():
-            if isinstance(value, dict) and isinstance(entry.get(key), dict):
-                entry[key] = {**entry[key], **value}
-            else:
-                entry[key] = value
+        entry = _merged(entry, shared)
     entry.setdefault("model", {})
     entry.setdefault("n_envs", 1)
     entry.setdefault("eval_episodes", EVAL_EPISODES)

@@ -140,7 +140,8 @@ class TrackingVectorEnv:
                 self.generators[k].reset()
             self._track(k, self.venv.world_env(k).snapshot(), base[k], out, errors, phase)
         step_errors = np.where(ended[None, :, None], final_errors, errors)  # the errors of the step just taken
-        rewards = {a: self.weights.penalized(rewards[a], step_errors[0, :, i], step_errors[1, :, i])
+        withheld = self.weights.withheld(step_errors[0])
+        rewards = {a: self.weights.penalized(rewards[a], step_errors[0, :, i], step_errors[1, :, i], withheld)
                    for i, a in enumerate(agents)}
         self._add_infos(infos, errors, phase)
         self._add_infos(infos["final_info"], final_errors, final_phase)

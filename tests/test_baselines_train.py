@@ -380,6 +380,19 @@ def test_hyperparameter_files_are_checked():
     assert shared["model"]["learning_rate"] == central["model"]["learning_rate"]  # ... merged into `model`
 
 
+def test_the_shared_overrides_merge_at_any_depth(tmp_path):
+    """``shared`` merges onto the entry as an entry merges onto its ``base``: a nested mapping
+    (``model.policy_kwargs``) keeps the keys it does not name."""
+    entry = {"n_envs": 8, "model": {"n_steps": 256, "policy_kwargs": {"net_arch": [64], "log_std_init": -1.5}},
+             "shared": {"n_envs": 2, "model": {"policy_kwargs": {"net_arch": [32, 32]}}}}
+    path = write_yaml(tmp_path / "h.yml", entry)
+    shared = T.load_hyperparams("ppo", "transport", "shared", path)
+    central = T.load_hyperparams("ppo", "transport", "central", path)
+    assert shared["model"] == {"n_steps": 256, "policy_kwargs": {"net_arch": [32, 32], "log_std_init": -1.5}}
+    assert central["model"] == {"n_steps": 256, "policy_kwargs": {"net_arch": [64], "log_std_init": -1.5}}
+    assert (shared["n_envs"], central["n_envs"]) == (2, 8) and "shared" not in shared and "shared" not in central
+
+
 def test_bad_hyperparameter_values_are_config_errors(tmp_path):
     cases = [({"n_envs": 0}, "transport.n_envs must be an integer >= 1, got 0"),
              ({"checkpoint_freq": True}, "checkpoint_freq must be an integer >= 1, got True"),

@@ -385,6 +385,17 @@ def test_shipped_configs_are_valid():
     assert {u.id for u in turn.units() if u.kind == "train"} == {
         u.id for u in tiers.units() if u.kind == "train" and u.policy.label == "ppo"
         and u.scenario.label in ("push_turn", "approach")}
+    # tiers_push_turn_bc: the push tier's imitation rows (the same policies, hyperparameters and
+    # budgets) on the push_turn tier, with tiers.yaml's push_turn scenarios and anchors
+    turn_bc = runner.load_config(REPO / "experiments" / "configs" / "tiers_push_turn_bc.yaml")
+    assert turn_bc.scenarios == tiers.scenarios[1:2] and [p.label for p in turn_bc.policies] == [
+        "expert", "forward", "bc", "bc_ppo"]
+    assert all(same[p.label] == p for p in turn_bc.policies[:2])
+    for row in turn_bc.policies[2:]:
+        like = same[row.label]
+        assert (row.name, row.wrapper, row.hyperparams, row.budget("push_turn")) == (
+            like.name, like.wrapper, like.hyperparams, like.budget("push"))
+    assert (turn_bc.action_mode, turn_bc.tasks, turn_bc.training_seeds) == (tiers.action_mode, tiers.tasks, (0, 1, 2))
     track = runner.load_config(REPO / "experiments" / "configs" / "tiers_track.yaml")
     assert track.tasks == ("track",) and track.action_mode == "velocity" and track.training_seeds == (0, 1, 2)
     assert [s.label for s in track.scenarios] == ["random"] and track.scenarios[0].seeds == tuple(range(20))
@@ -424,6 +435,12 @@ def test_shipped_configs_are_valid():
     assert central_5m.wrapper == "central" and central_5m.budget("random") == -(-5_000_000 // 3)
     spacing = ("eval_freq", "checkpoint_freq")
     assert _except(spacing, central_5m_hp) == _except(spacing, central_hp)
+    # ... and with the bonus withheld on waiting steps: that run's row but for held_bonus
+    _, withheld, withheld_hp = _track_run("tiers_track_central_5m_withheld", track, "ppo")
+    assert (withheld.name, withheld.wrapper, withheld.budget("random")) == (
+        central_5m.name, central_5m.wrapper, central_5m.budget("random"))
+    assert withheld_hp["tracking"] == {**central_5m_hp["tracking"], "held_bonus": False}
+    assert _except(("tracking",), withheld_hp) == _except(("tracking",), central_5m_hp)
     # ppo_shared at the 5M robot-steps: everything else as tiers_track.yaml's row, and the
     # same hyperparameters but for the training-time evaluations' and checkpoints' spacing
     _, long, long_hp = _track_run("tiers_track_5m", track, "ppo_shared")

@@ -1,8 +1,10 @@
 """The ``track`` task's reward bonus and training options (``TrackingWeights``): early
-termination of a lost robot's episode, the patient reference, and their batched form."""
+termination of a lost robot's episode, the patient reference and its withheld bonus, and their
+batched form."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -31,6 +33,37 @@ def test_weights_are_checked_and_the_bonus_is_a_gaussian_of_the_error():
     assert train.for_evaluation() == TrackingWeights(bonus=1.0)
     assert TrackingWeights(terminate_distance=0.3).lost(np.array([[0.1, 0.2, 0.31], [0.1, 0.2, 0.3]])).tolist() == \
         [True, False]
+
+
+def test_the_bonus_can_be_withheld_on_the_steps_the_references_wait():
+    with pytest.raises(ValueError, match="TrackingWeights.held_bonus must be a bool, got 0"):
+        TrackingWeights(held_bonus=0)
+    w = TrackingWeights(position=0.0, heading=0.0, bonus=1.0, scale=0.1, reference_hold=0.1, held_bonus=False)
+    errors = np.array([[0.0, 0.05, 0.11], [0.0, 0.05, 0.1]])
+    assert w.withheld(errors).tolist() == [True, False] and w.withheld(errors[0]) is True
+    assert w.penalized(0.5, errors[:, 0], np.zeros(2), w.withheld(errors)).tolist() == [0.5, 1.5]
+    assert w.penalized(0.5, 0.0, 0.0, True) == 0.5 and w.penalized(0.5, 0.0, 0.0, False) == 1.5
+    paid = dataclasses.replace(w, held_bonus=True)  # the default, and without reference_hold: never withheld
+    for other in (paid, dataclasses.replace(w, reference_hold=None)):
+        assert other.withheld(errors).tolist() == [False, False] and other.withheld(errors[0]) is False
+    assert w.for_evaluation() == TrackingWeights(position=0.0, heading=0.0, bonus=1.0, scale=0.1)
+
+
+def test_a_waiting_step_pays_every_robot_the_penalties_only():
+    common = dict(bonus=1.0, terminate_distance=0.3, reference_hold=0.1)
+    envs = [make_parallel("track", scenario="random", tracking=TrackingWeights(**kwargs))
+            for kwargs in (dict(common, held_bonus=False), common, dict(common, bonus=0.0))]
+    for env in envs:
+        env.reset(seed=1)
+    waited = paid = 0
+    for _ in range(300):
+        (_, withheld, _, _, infos), (_, full, *_), (_, penalties, *_) = (
+            env.step({a: STILL for a in env.possible_agents}) for env in envs)
+        held = max(infos[a]["tracking_error_m"] for a in envs[0].possible_agents) > 0.1
+        waited, paid = waited + held, paid + (not held)
+        assert withheld == (penalties if held else full)
+        assert all(full[a] > penalties[a] for a in full)  # the bonus is on, and paid on every step without the option
+    assert waited > 100 and paid > 10  # still robots: on their references at first, then left behind
 
 
 def test_a_robot_that_loses_its_reference_ends_the_episode_when_asked():
@@ -67,7 +100,9 @@ def test_the_patient_reference_keeps_a_still_robot_within_the_hold():
 
 
 @pytest.mark.parametrize("weights", [TrackingWeights(bonus=1.0, terminate_distance=0.25),
-                                     TrackingWeights(bonus=1.0, terminate_distance=0.12, reference_hold=0.1)])
+                                     TrackingWeights(bonus=1.0, terminate_distance=0.12, reference_hold=0.1),
+                                     TrackingWeights(bonus=1.0, terminate_distance=0.12, reference_hold=0.1,
+                                                     held_bonus=False)])
 def test_batched_worlds_end_and_reset_as_single_envs_do(weights):
     n, steps = 3, 260
     rng = np.random.default_rng(0)
@@ -81,6 +116,7 @@ def test_batched_worlds_end_and_reset_as_single_envs_do(weights):
                     infos["final_obs"]["robot_1"].copy(), infos["final_info"]["robot_1"]["tracking_terminated"].copy()))
         ends += int(infos["_final_obs"].sum())
     assert ends >= 2  # the test sees worlds end early and restart
+    withheld = 0
     for k in range(n):
         env = make_parallel("track", tracking=weights, scenario="random", action_mode="velocity")
         obs, _ = env.reset(seed=20 + k)
@@ -88,11 +124,13 @@ def test_batched_worlds_end_and_reset_as_single_envs_do(weights):
             obs, rewards, term, trunc, infos = env.step({a: actions[t, k, i] for i, a in enumerate(env.possible_agents)})
             v_obs, v_reward, v_term, v_final, v_lost = (x[k] for x in got[t])
             assert rewards["robot_1"] == v_reward and term["robot_1"] == v_term
+            withheld += bool(weights.withheld(np.array([infos[a]["tracking_error_m"] for a in env.possible_agents])))
             if term["robot_1"] or trunc["robot_1"]:  # the vector env's final_info and final_obs
                 assert infos["robot_1"]["tracking_terminated"] == v_lost
                 assert np.array_equal(obs["robot_1"], v_final)
                 obs, _ = env.reset()
             assert np.array_equal(obs["robot_1"], v_obs)
+    assert weights.held_bonus or withheld >= ends  # every early end (and more) withheld its bonus
 
 
 def test_training_envs_get_the_options_and_evaluation_envs_the_reward_only(tmp_path):
