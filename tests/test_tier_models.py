@@ -3,10 +3,12 @@ the evaluation command and replays its committed episodes, and the committed tie
 complete (a row per tier and policy): docs/results/tiers/ (push, push_turn, approach and the
 full task), docs/results/tiers_push_bc/ (the push tier's BC and BC -> PPO rows re-trained on the
 current expert; they supersede the tiers run's), docs/results/tiers_turn_approach_2m/ (PPO on
-push_turn and approach at 2M steps, beside the tiers run's 500k rows) and the track tier's runs
+push_turn and approach at 2M steps, beside the tiers run's 500k rows),
+docs/results/tiers_push_turn_bc/ (the push tier's BC and BC -> PPO units on push_turn) and the
+track tier's runs
 (the track task on random scenarios): docs/results/tiers_track/, tiers_track_sac/,
-tiers_track_sac_shared/, tiers_track_central/, tiers_track_5m/, tiers_track_central_5m/ and
-tiers_track_bc_ppo_5m/; the randomized track run at 5M robot-steps, tiers_track_dr_5m/,
+tiers_track_sac_shared/, tiers_track_central/, tiers_track_5m/, tiers_track_central_5m/,
+tiers_track_central_5m_withheld/ and tiers_track_bc_ppo_5m/; the randomized track run at 5M robot-steps, tiers_track_dr_5m/,
 against tiers_track_dr/; and the track tier in torque mode, tiers_track_torque/ (another action
 mode: its rows stay out of the tier's table, and the tier's committed model is velocity mode's)
 with what its clone reads, tiers_track_torque_ablation/."""
@@ -38,19 +40,19 @@ TRACK_RUNS = ("tiers_track", "tiers_track_sac", "tiers_track_sac_shared", "tiers
               "tiers_track_central_5m", "tiers_track_bc_ppo_5m")
 """The nominal track tier's runs: the main one, and SAC on the centralized and the shared
 wrappers, PPO on the centralized wrapper, PPO on the shared and the centralized wrappers at 5M
-robot-steps of simulated time and BC -> PPO at 5M robot-steps, each run on its own with the SMC
-anchor."""
+robot-steps of simulated time (the centralized one also with the bonus withheld while the
+references wait) and BC -> PPO at 5M robot-steps, each run on its own with the SMC anchor."""
 
 
 def tier_rows() -> list[tuple[str, dict]]:
     """(tier, summary row) of the committed runs; a track-task row is the track tier's (the
     learned rows of every run of TRACK_RUNS). The learned rows of tiers_push_bc replace the
     tiers run's rows of the same tier and policy; those of tiers_turn_approach_2m (another
-    budget) come beside them."""
+    budget) and tiers_push_turn_bc (policies the tiers run trains on push only) come beside them."""
     redone = [row for row in _summary("tiers_push_bc") if row["training_steps"] is not None]
     replaced = {(row["scenario"], row["policy"]) for row in redone}
     kept = [row for row in _summary("tiers") if (row["scenario"], row["policy"]) not in replaced]
-    extra = [row for run in ("tiers_turn_approach_2m",) + TRACK_RUNS[1:] for row in _summary(run)
+    extra = [row for run in ("tiers_turn_approach_2m", "tiers_push_turn_bc") + TRACK_RUNS[1:] for row in _summary(run)
              if row["training_steps"] is not None]
     rows = kept + redone + _summary("tiers_track") + extra
     return [("track" if row["task"] == "track" else row["scenario"], row) for row in rows]
@@ -157,6 +159,26 @@ def test_the_2m_push_turn_and_approach_run_trains_the_tiers_run_s_units_and_its_
             assert row["units"] == before["units"] and row["seeds"] == before["seeds"] == [0, 1, 2]
             assert row["training_steps"] >= 2_000_000 and before["training_steps"] < 600_000
     assert_anchors_reproduce("tiers_turn_approach_2m", "tiers", ("expert", "forward"), 100)
+
+
+def test_the_push_turn_imitation_run_trains_the_push_tier_s_units_on_push_turn_and_its_anchors_reproduce():
+    """tiers_push_turn_bc trained the push tier's BC and BC -> PPO units (the same budgets and
+    seeds, tiers_push_bc's) on push_turn. Its expert and full-forward rows are the tiers run's
+    push_turn rows run again (tiers on an Intel Xeon) and tiers_turn_approach_2m's (an AMD EPYC,
+    as this run: to the last bit there)."""
+    rows = {row["policy"]: row for row in _summary("tiers_push_turn_bc")}
+    assert set(rows) == {"expert", "forward", "bc", "bc_ppo"}
+    assert {(row["scenario"], row["task"]) for row in rows.values()} == {("push_turn", "transport")}
+    push = {row["policy"]: row for row in _summary("tiers_push_bc")}
+    for label in ("bc", "bc_ppo"):
+        assert rows[label]["units"] == [unit.replace("-push-", "-push_turn-") for unit in push[label]["units"]]
+        assert rows[label]["seeds"] == push[label]["seeds"] == [0, 1, 2]
+    assert rows["bc_ppo"]["training_steps"] == push["bc_ppo"]["training_steps"] == 2_007_040
+    for seed in (0, 1, 2):
+        clone = json.loads((RESULTS / "tiers_push_turn_bc" / "training" / f"bc-transport-push_turn-s{seed}.json").read_text())
+        assert clone["scenario"] == "push_turn" and clone["bc"]["demo_steps"] >= 60_000
+    for base in ("tiers", "tiers_turn_approach_2m"):
+        assert_anchors_reproduce("tiers_push_turn_bc", base, ("expert", "forward"), 100)
 
 
 def test_the_separate_track_runs_share_the_track_tier_s_scenarios_and_smc_anchor():
