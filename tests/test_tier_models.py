@@ -37,7 +37,7 @@ def _summary(run: str) -> list[dict]:
 
 
 TRACK_RUNS = ("tiers_track", "tiers_track_sac", "tiers_track_sac_shared", "tiers_track_central", "tiers_track_5m",
-              "tiers_track_central_5m", "tiers_track_bc_ppo_5m")
+              "tiers_track_central_5m", "tiers_track_central_5m_withheld", "tiers_track_bc_ppo_5m")
 """The nominal track tier's runs: the main one, and SAC on the centralized and the shared
 wrappers, PPO on the centralized wrapper, PPO on the shared and the centralized wrappers at 5M
 robot-steps of simulated time (the centralized one also with the bonus withheld while the
@@ -190,6 +190,22 @@ def test_the_separate_track_runs_share_the_track_tier_s_scenarios_and_smc_anchor
         assert {(row["scenario"], row["task"]) for row in rows} == {("random", "track")}
         assert [row["policy"] for row in rows if row["training_steps"] is None] == ["expert"]
         assert_anchors_reproduce(run, "tiers_track", ("expert",), 20)
+
+
+def test_the_withheld_bonus_run_trains_the_central_5m_run_s_units_with_that_option_alone():
+    """tiers_track_central_5m_withheld trained tiers_track_central_5m's PPO units (the same unit
+    names, seeds and game steps) with the hyperparameters that differ from that run's by
+    ``held_bonus: false`` alone (the shipped-config test checks the files), and its SMC row is
+    that run's (an AMD EPYC, as this run: to the last bit there)."""
+    config = yaml.safe_load((RESULTS / "tiers_track_central_5m_withheld" / "config.yml").read_text())
+    (ppo,) = [p for p in config["policies"] if p["label"] == "ppo"]
+    assert ppo["hyperparams"] == "experiments/configs/tiers_track_ppo_central_5m_withheld.yml"
+    rows = {row["policy"]: row for row in _summary("tiers_track_central_5m_withheld")}
+    before = {row["policy"]: row for row in _summary("tiers_track_central_5m")}
+    assert set(rows) == set(before) == {"expert", "ppo"}
+    assert rows["ppo"]["units"] == before["ppo"]["units"] and rows["ppo"]["seeds"] == [0, 1, 2]
+    assert rows["ppo"]["training_steps"] == before["ppo"]["training_steps"] == 1_667_072
+    assert_anchors_reproduce("tiers_track_central_5m_withheld", "tiers_track_central_5m", ("expert",), 20)
 
 
 def test_the_randomized_5m_track_run_fine_tunes_the_randomized_tier_s_units_and_its_anchor_reproduces():
