@@ -5,11 +5,10 @@ full task), docs/results/tiers_push_bc/ (the push tier's BC and BC -> PPO rows r
 current expert; they supersede the tiers run's), docs/results/tiers_turn_approach_2m/ (PPO on
 push_turn and approach at 2M steps, beside the tiers run's 500k rows),
 docs/results/tiers_push_turn_bc/ (the push tier's BC and BC -> PPO units on push_turn) and the
-track tier's runs
-(the track task on random scenarios): docs/results/tiers_track/, tiers_track_sac/,
-tiers_track_sac_shared/, tiers_track_central/, tiers_track_5m/, tiers_track_central_5m/,
-tiers_track_central_5m_withheld/ and tiers_track_bc_ppo_5m/; the randomized track run at 5M robot-steps, tiers_track_dr_5m/,
-against tiers_track_dr/; and the track tier in torque mode, tiers_track_torque/ (another action
+track tier's runs (the track task on random scenarios): docs/results/tiers_track/,
+tiers_track_sac/, tiers_track_sac_shared/, tiers_track_central/, tiers_track_5m/,
+tiers_track_central_5m/, tiers_track_central_5m_withheld/ and tiers_track_bc_ppo_5m/; the
+randomized track run at 5M robot-steps, tiers_track_dr_5m/, against tiers_track_dr/; and the track tier in torque mode, tiers_track_torque/ (another action
 mode: its rows stay out of the tier's table, and the tier's committed model is velocity mode's)
 with what its clone reads, tiers_track_torque_ablation/."""
 
@@ -174,8 +173,8 @@ def test_the_push_turn_imitation_run_trains_the_push_tier_s_units_on_push_turn_a
         assert rows[label]["units"] == [unit.replace("-push-", "-push_turn-") for unit in push[label]["units"]]
         assert rows[label]["seeds"] == push[label]["seeds"] == [0, 1, 2]
     assert rows["bc_ppo"]["training_steps"] == push["bc_ppo"]["training_steps"] == 2_007_040
-    for seed in (0, 1, 2):
-        clone = json.loads((RESULTS / "tiers_push_turn_bc" / "training" / f"bc-transport-push_turn-s{seed}.json").read_text())
+    for unit in rows["bc"]["units"]:
+        clone = json.loads((RESULTS / "tiers_push_turn_bc" / "training" / f"{unit}.json").read_text())
         assert clone["scenario"] == "push_turn" and clone["bc"]["demo_steps"] >= 60_000
     for base in ("tiers", "tiers_turn_approach_2m"):
         assert_anchors_reproduce("tiers_push_turn_bc", base, ("expert", "forward"), 100)
