@@ -139,7 +139,20 @@ def _cmdline(pid: int) -> str:
         return ""
 
 
+def _unit_workers() -> list[int]:
+    """The Ray workers below this process (ray.init started the raylet) running a unit, as Ray
+    titles them."""
+    return [pid for pid in _descendants(os.getpid()) if _cmdline(pid).startswith("ray::_unit_task")]
+
+
 def test_a_worker_killed_in_a_training_is_retried_and_resumes(tmp_path, ray_cluster, capsys):
+    # An earlier test's run that stopped on an error cancels its tasks with ray.cancel(force=True),
+    # which kills their workers asynchronously: wait until none is left, so that the one worker
+    # found below is this run's.
+    deadline = time.monotonic() + 60
+    while _unit_workers() and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not _unit_workers(), "a Ray worker of an earlier test still runs a unit after 60 s"
     config = small_config(tmp_path, timesteps=6000, fixed=(), checkpoint_freq=150)  # ~3 s of training after the first checkpoint, for the kill to land in
     out = tmp_path / "run"
     errors = []
@@ -152,8 +165,7 @@ def test_a_worker_killed_in_a_training_is_retried_and_resumes(tmp_path, ray_clus
         while not list((unit / "checkpoints").glob("rl_model_*_steps.json")):
             assert thread.is_alive() and time.monotonic() < deadline, f"no checkpoint: {errors}"
             time.sleep(0.05)
-        # the worker training this unit: below this process (ray.init started the raylet), titled by Ray
-        workers = [pid for pid in _descendants(os.getpid()) if _cmdline(pid).startswith("ray::_unit_task")]
+        workers = _unit_workers()  # the worker training this unit
         assert workers, "no Ray worker running a unit"
         assert len(workers) == 1  # the config's only unit before its evaluation
         os.kill(workers[0], signal.SIGKILL)
