@@ -35,10 +35,8 @@ def ray_cluster():
     ray.init(address="local", num_cpus=2, include_dashboard=False)
     yield
     ray.shutdown()
-    deadline = time.monotonic() + 10
-    while left := [pid for pid in _descendants(os.getpid()) if "ray" in _cmdline(pid)]:
-        assert time.monotonic() < deadline, f"Ray processes left after shutdown: {[_cmdline(p)[:80] for p in left]}"
-        time.sleep(0.1)
+    _await_none(lambda: [pid for pid in _descendants(os.getpid()) if "ray" in _cmdline(pid)], 10,
+                "Ray processes left after shutdown")
 
 
 def small_config(folder: pathlib.Path, timesteps: int = 64, fixed: tuple = ("expert",), **hp) -> pathlib.Path:
@@ -139,6 +137,15 @@ def _cmdline(pid: int) -> str:
         return ""
 
 
+def _await_none(find, seconds: float, what: str) -> None:
+    """Wait up to ``seconds`` until ``find()`` lists no process; else fail with ``what`` and the
+    processes' command lines."""
+    deadline = time.monotonic() + seconds
+    while left := find():
+        assert time.monotonic() < deadline, f"{what}: {[_cmdline(p)[:80] for p in left]}"
+        time.sleep(0.1)
+
+
 def _unit_workers() -> list[int]:
     """The Ray workers below this process (ray.init started the raylet) running a unit, as Ray
     titles them."""
@@ -149,10 +156,7 @@ def test_a_worker_killed_in_a_training_is_retried_and_resumes(tmp_path, ray_clus
     # An earlier test's run that stopped on an error cancels its tasks with ray.cancel(force=True),
     # which kills their workers asynchronously: wait until none is left, so that the one worker
     # found below is this run's.
-    deadline = time.monotonic() + 60
-    while _unit_workers() and time.monotonic() < deadline:
-        time.sleep(0.1)
-    assert not _unit_workers(), "a Ray worker of an earlier test still runs a unit after 60 s"
+    _await_none(_unit_workers, 60, "a Ray worker of an earlier test still runs a unit after 60 s")
     config = small_config(tmp_path, timesteps=6000, fixed=(), checkpoint_freq=150)  # ~3 s of training after the first checkpoint, for the kill to land in
     out = tmp_path / "run"
     errors = []

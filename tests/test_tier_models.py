@@ -8,9 +8,11 @@ docs/results/tiers_push_turn_bc/ (the push tier's BC and BC -> PPO units on push
 track tier's runs (the track task on random scenarios): docs/results/tiers_track/,
 tiers_track_sac/, tiers_track_sac_shared/, tiers_track_central/, tiers_track_5m/,
 tiers_track_central_5m/, tiers_track_central_5m_withheld/ and tiers_track_bc_ppo_5m/; the
-randomized track run at 5M robot-steps, tiers_track_dr_5m/, against tiers_track_dr/; and the track tier in torque mode, tiers_track_torque/ (another action
-mode: its rows stay out of the tier's table, and the tier's committed model is velocity mode's)
-with what its clone reads, tiers_track_torque_ablation/."""
+randomized track run at 5M robot-steps, tiers_track_dr_5m/, against tiers_track_dr/; and the
+track tier in torque mode, tiers_track_torque/ (another action mode: its rows stay out of the
+tier's table, and the tier's committed model is velocity mode's) with what its clone reads,
+tiers_track_torque_ablation/, and its runs at 5M robot-steps, tiers_track_torque_5m/ and
+tiers_track_torque_bc_ppo_5m/."""
 
 from __future__ import annotations
 
