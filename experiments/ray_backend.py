@@ -11,7 +11,9 @@ every unit runs as a Ray task, on a private local cluster or on a running one (`
   starts it only once that training is done; the rest is Ray's scheduling, one CPU per task.
 * **Progress**: a ``ray.wait`` loop reports each finished unit through the runner's own progress
   bar. A unit that raises stops the run: the pending tasks are cancelled (their workers killed)
-  and the unit's exception is raised again (``--resume`` continues the run).
+  and the unit's exception is raised again (``--resume`` continues the run). Ray kills the
+  workers asynchronously (``ray.cancel(force=True)`` returns at once), so a unit that was
+  running may still write a file (atomically) for a moment after the exception is raised.
 * **Retries**: a unit whose worker or node dies (killed, out of memory, a node lost) is retried
   up to ``MAX_RETRIES`` times; a retry resumes like ``--resume``: a finished unit's files are
   kept, an interrupted training continues from its last checkpoint, an evaluation starts over
@@ -190,5 +192,5 @@ def run_units(units: list[Unit], exp: Experiment, run_dir: pathlib.Path,
                 report(unit, status, seconds)
     except BaseException:
         for ref in pending:
-            ray.cancel(ref, force=True)  # kill the running ones: nothing writes into the folder after we stop
+            ray.cancel(ref, force=True)  # kills the running ones' workers, asynchronously (see the docstring)
         raise

@@ -221,7 +221,9 @@ def test_make_vec_builds_the_batched_env_without_torch():
             "            obs, r, term, trunc, info = envs.step(envs.action_space.sample())\n"
             "        assert trunc.all() and info['_final_obs'].all() and r.shape == (3,)\n"
             "print(sorted(m for m in ('torch', 'stable_baselines3') if m in sys.modules))\n")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, cwd=ROOT)
+    # the timeout guards against a hang only: alone this takes about 40 s (a fresh process
+    # compiles the batched kernel), several times that on a loaded machine
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600, cwd=ROOT)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "[]"
     spec = gymnasium.spec(baselines.ENV_IDS["track"])

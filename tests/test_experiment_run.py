@@ -423,6 +423,12 @@ def test_shipped_configs_are_valid():
     assert sac_shared_hp["observe"] == "reference" and sac_shared_hp["tracking"] == resolved["ppo_shared"]["tracking"]
     same_model = ("policy", "learning_rate", "batch_size", "tau", "gamma", "policy_kwargs")
     assert {k: sac_shared_hp["model"][k] for k in same_model} == {k: sac_hp["model"][k] for k in same_model}
+    # ... and at the issue's 5M robot-steps: the same but for the budget and the checkpoints'
+    # spacing (closer, so that a stopped run resumes near where it stopped)
+    _, sac_5m, sac_5m_hp = _track_run("tiers_track_sac_shared_5m", track, "sac_shared")
+    assert sac_5m.budget("random") == 5_000_000 and (sac_5m.name, sac_5m.wrapper) == (sac_shared.name, sac_shared.wrapper)
+    assert _except(("checkpoint_freq",), sac_5m_hp) == _except(("checkpoint_freq",), sac_shared_hp)
+    assert sac_5m_hp["checkpoint_freq"] < sac_shared_hp["checkpoint_freq"]
     # PPO on the centralized wrapper: ppo_shared's options, and its simulated time (a game step
     # is three robot-steps)
     _, central, central_hp = _track_run("tiers_track_central", track, "ppo")
