@@ -3,6 +3,7 @@ and write the results, a report and plots.
 
     python -m experiments.run experiments/configs/quick.yaml [--out DIR] [--resume] [--jobs N]
                               [--backend local|ray] [--address auto|HOST:PORT]
+    python -m experiments.run experiments/configs/quick.yaml --status [--out DIR]
 
 ## The config (YAML; paths in it are relative to the config file's folder)
 
@@ -55,7 +56,10 @@ on a running cluster (docs/cluster.md); a unit whose worker or node dies is retr
 resumes like ``--resume``. Every result file is written atomically (to a temporary name, then
 renamed), so a killed run never leaves a half file. ``--resume`` (with ``--out DIR``, or alone to take the
 newest ``runs/<name>-*``) skips finished units, continues interrupted training from its last
-checkpoint, and rewrites the summary and report.
+checkpoint, and rewrites the summary and report. ``--status`` (with ``--out DIR``, or alone for
+the same newest folder) prints where that run stands, unit by unit, and writes nothing
+(``experiments.status``): for a long run, which trainings are done, how far the others got and
+from which checkpoint a ``--resume`` continues them.
 """
 
 from __future__ import annotations
@@ -245,22 +249,23 @@ def write_results(exp: Experiment, run_dir: pathlib.Path, plots: bool = True) ->
     return rows
 
 
-def _run_folder(exp: Experiment, out: os.PathLike | None, resume: bool) -> pathlib.Path:
+def _run_folder(exp: Experiment, out: os.PathLike | None, resume: bool, option: str = "--resume") -> pathlib.Path:
     """The run folder (absolute: Ray workers do not start in this folder), checked: to resume,
-    a run of the same config; else a path that holds no run. Writes nothing."""
+    a run of the same config; else a path that holds no run. Writes nothing. ``option`` names
+    the command-line option in the errors of the first case (``--resume`` or ``--status``)."""
     if resume:
         if out is None:
             candidates = sorted(pathlib.Path("runs").glob(f"{exp.name}-*"))
             if not candidates:
-                raise ConfigError(f"--resume: no runs/{exp.name}-* folder to resume (give --out)")
+                raise ConfigError(f"{option}: no runs/{exp.name}-* folder (give --out)")
             out = candidates[-1]
         run_dir = pathlib.Path(out)
         saved = run_dir / "config.yml"
         if not saved.is_file():
-            raise ConfigError(f"--resume: {str(run_dir)!r} has no config.yml (not a run folder)")
+            raise ConfigError(f"{option}: {str(run_dir)!r} has no config.yml (not a run folder)")
         # compared as written: YAML has no tuples (per-scenario budgets are pairs)
         if yaml.safe_load(saved.read_text()) != yaml.safe_load(yaml.safe_dump(exp.resolved, sort_keys=False)):
-            raise ConfigError(f"--resume: the config differs from the one {str(run_dir)!r} was started with")
+            raise ConfigError(f"{option}: the config differs from the one {str(run_dir)!r} was started with")
     else:
         run_dir = pathlib.Path(out) if out is not None else pathlib.Path("runs") / f"{exp.name}-{time.strftime('%Y%m%d-%H%M%S')}"
         if run_dir.exists() and not run_dir.is_dir():
@@ -317,9 +322,22 @@ def main(argv=None) -> int:
                         help="with --backend ray: the cluster to join (auto: the one `ray start` runs here; HOST:PORT); "
                              "default: a private local cluster")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.add_argument("--status", action="store_true",
+                        help="print where the run in --out (or the newest runs/<name>-*) stands, unit by unit "
+                             "(experiments.status), and exit; writes nothing")
     raw = sys.argv[1:] if argv is None else list(argv)
     try:
         args = parser.parse_args(raw)
+        if args.status:
+            given = [a for a in raw if a.startswith("--") and a.split("=")[0] not in ("--status", "--out")]
+            if given:
+                raise ConfigError(f"--status takes only --out (got {given[0]})")
+            from .status import format_status, run_status
+
+            exp = load_config(args.config)
+            run_dir = _run_folder(exp, args.out, resume=True, option="--status")
+            print(format_status(run_status(exp, run_dir), run_dir))
+            return 0
         if args.jobs < 1:
             raise ConfigError(f"--jobs must be >= 1, got {args.jobs}")
         run_dir = run(args.config, args.out, args.resume, args.jobs, progress=not args.quiet,
