@@ -6,6 +6,7 @@
 # frequent checkpoints, so a stopped run resumes close to where it stopped).
 #
 #   python -m experiments.run experiments/configs/tiers_track_sac_shared_5m.yaml --jobs 3 [--out DIR] [--resume]
+#   python -m experiments.run experiments/configs/tiers_track_sac_shared_5m.yaml --status [--out DIR]   # how far it got
 #
 # Evaluation: 20 random scenarios (reset seeds 0-19), never drawn in training (training seeds
 # start at 1,000,000). The 1.5M run took 4,864-5,005 s per seed with three seeds on this project's
