@@ -25,8 +25,8 @@ The run folder is found as ``--resume`` finds it (``--out DIR``, else the newest
 * an evaluation (``evals/<unit>.json``) is ``done`` with its success rate; else ``to do``, or
   ``waiting`` for its training while that is not done.
 
-Units are counted in env steps as their trainings count them (robot-steps for the shared
-wrapper, game steps otherwise; BC's demonstrations are not logged as progress).
+Timesteps are counted as the trainings count them (robot-steps for the shared wrapper, game
+steps otherwise); BC logs no progress rows, so a started BC shows none.
 """
 
 from __future__ import annotations
