@@ -83,7 +83,10 @@ Written to DIR:
   ``eval_episodes`` different scenarios, the env's own generator drawing a new one at each
   auto-reset after the seeded first);
 * ``checkpoints/rl_model_<N>_steps.zip`` (and ``..._replay_buffer.pkl`` for SAC/TD3), each
-  written atomically (to a temporary name, then renamed);
+  written atomically (to a temporary name, then renamed); only the newest checkpoint keeps its
+  replay buffer (the one ``--resume`` reloads): SB3 pickles the whole preallocated buffer at
+  any fill (636 MB for the 1M transitions of tiers_track_sac_shared.yml), so keeping them all
+  would take tens of GB in a long run;
 * with ``normalize`` on, ``<model>_vecnormalize.pkl`` beside each model zip (above);
 * ``monitor/*.monitor.csv`` (SB3 Monitor files, one set per training session: for the
   centralized wrapper with one game ``train_s<k>_0.monitor.csv``, else one VecMonitor file
@@ -144,6 +147,7 @@ NORMALIZE_KEYS = ("norm_obs", "norm_reward", "clip_obs", "clip_reward", "gamma")
 """The SB3 ``VecNormalize`` keyword arguments a ``normalize`` mapping may set."""
 VECNORMALIZE_SUFFIX = "_vecnormalize.pkl"
 _CHECKPOINT = re.compile(r"rl_model_(\d+)_steps\.zip$")
+_BUFFER = re.compile(r"rl_model_(\d+)_steps_replay_buffer\.pkl")
 
 
 class ConfigError(ValueError):
@@ -462,7 +466,8 @@ def _callbacks(cfg: TrainConfig, hp: dict, out: pathlib.Path, eval_env, session:
     class AtomicCheckpoint(BaseCallback):
         """Every ``freq`` timesteps: the replay buffer (off-policy) and the ``VecNormalize``
         statistics (``normalize``), then the model, each atomically; then
-        ``rl_model_<N>_steps.json`` (wall time so far)."""
+        ``rl_model_<N>_steps.json`` (wall time so far); then the older checkpoints' replay
+        buffers are deleted (a resume reloads the newest only)."""
 
         def __init__(self, freq: int):
             super().__init__()
@@ -484,6 +489,10 @@ def _callbacks(cfg: TrainConfig, hp: dict, out: pathlib.Path, eval_env, session:
                 atomic_save(self.model.save, folder / f"rl_model_{n}_steps.zip")
                 state = {"timesteps": n, "wall_time_s": session["prior_wall_s"] + time.perf_counter() - session["start"]}
                 write_json(folder / f"rl_model_{n}_steps.json", state)
+                for path in folder.glob("rl_model_*_steps_replay_buffer.pkl"):
+                    m = _BUFFER.fullmatch(path.name)
+                    if m and int(m.group(1)) < n:
+                        path.unlink()
             return True
 
     n_envs = hp["n_envs"] * (3 if cfg.wrapper == "shared" else 1)  # VecEnv rows per training step

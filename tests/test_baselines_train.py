@@ -319,6 +319,37 @@ def test_off_policy_resume_reloads_the_replay_buffer(runs, tmp_path, monkeypatch
     assert cls.load(out / "final_model.zip", device="cpu").num_timesteps == 120
 
 
+@pytest.mark.slow
+def test_only_the_newest_checkpoint_keeps_its_replay_buffer(tmp_path, monkeypatch):
+    """Checkpoints at 32, 64 and 96 timesteps: every model is kept, the replay buffer of the
+    newest only (each older one is deleted once a newer checkpoint is complete), and a resume
+    from it reloads that buffer."""
+    hp = tiny("sac", "transport", "central")
+    hp["checkpoint_freq"] = 32
+    out = tmp_path / "run"
+    seen = []  # the buffers in the folder right after each checkpoint's model is saved
+    original = T.atomic_save
+
+    def spy(save, path):
+        original(save, path)
+        if pathlib.Path(path).name.endswith("_steps.zip"):
+            seen.append(sorted(p.name for p in pathlib.Path(path).parent.glob("*_replay_buffer.pkl")))
+
+    monkeypatch.setattr(T, "atomic_save", spy)
+    T.train(T.TrainConfig("sac", "transport", "paper_convex", 100, 0, "central", "torque", hp), out, progress_bar=False)
+    names = sorted(p.name for p in (out / "checkpoints").iterdir())
+    assert [p for p in names if p.endswith("_steps.zip")] == [f"rl_model_{n}_steps.zip" for n in (32, 64, 96)]
+    assert [p for p in names if p.endswith(".pkl")] == ["rl_model_96_steps_replay_buffer.pkl"]
+    # the new buffer is written before its model, the old one deleted after it
+    assert seen == [["rl_model_32_steps_replay_buffer.pkl"],
+                    ["rl_model_32_steps_replay_buffer.pkl", "rl_model_64_steps_replay_buffer.pkl"],
+                    ["rl_model_64_steps_replay_buffer.pkl", "rl_model_96_steps_replay_buffer.pkl"]]
+    monkeypatch.undo()
+    model = T.sb3_class("sac").load(out / "checkpoints" / "rl_model_96_steps.zip", device="cpu")
+    model.load_replay_buffer(out / "checkpoints" / "rl_model_96_steps_replay_buffer.pkl")
+    assert 95 <= model.replay_buffer.size() <= 96  # SB3 stores a step's transition after the callbacks
+
+
 # ------------------------------------------------------------------ command-line errors
 def unknown_key_file(tmp_path):
     return write_yaml(tmp_path / "typo.yml", {"n_envs": 1, "learning_rat": 0.1})
