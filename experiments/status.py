@@ -42,7 +42,6 @@ import numpy as np
 
 from .config import Experiment, Unit
 
-_CHECKPOINT = re.compile(r"^rl_model_(\d+)_steps\.zip$")
 _SESSION = re.compile(r"^session_(\d+)$")
 
 
@@ -111,12 +110,13 @@ def _training_status(unit: Unit, run_dir: pathlib.Path) -> UnitStatus:
                           evaluation=_last_evaluation(folder / "eval" / "evaluations.npz"))
     if not (folder / "config.yml").is_file():
         return UnitStatus(unit.id, "train", "to do", budget=budget)
-    checkpoints = [int(m.group(1)) for p in (folder / "checkpoints").glob("rl_model_*_steps.zip")
-                   if (m := _CHECKPOINT.match(p.name))]
+    from baselines.train import latest_checkpoint  # the checkpoint --resume continues from
+
+    newest = latest_checkpoint(folder)
     row = _last_log_row(folder)
     return UnitStatus(unit.id, "train", "started", budget=budget,
                       timesteps=int(float(row[0]["time/total_timesteps"])) if row else None,
-                      checkpoint=max(checkpoints) if checkpoints else None,
+                      checkpoint=newest[0] if newest else None,
                       evaluation=_last_evaluation(folder / "eval" / "evaluations.npz"),
                       fps=float(row[0]["time/fps"]) if row and row[0].get("time/fps") else None,
                       logged=row[1].stat().st_mtime if row else None)
