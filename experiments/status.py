@@ -7,7 +7,7 @@ The run folder is found as ``--resume`` finds it (``--out DIR``, else the newest
 ``Experiment.units`` (trainings before their evaluations):
 
 * a training (``models/<unit>/``, ``baselines.train``'s outputs) is ``done`` when it has its
-  ``training.json`` and ``final_model.zip`` (the runner's own test), then with its timesteps, wall
+  ``training.json`` and ``final_model.zip`` (the runner's own check), then with its timesteps, wall
   time and sessions; ``started`` when its ``config.yml`` is there, then with
 
   - the timesteps of its newest log row (the last row of the newest

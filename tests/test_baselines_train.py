@@ -322,8 +322,8 @@ def test_off_policy_resume_reloads_the_replay_buffer(runs, tmp_path, monkeypatch
 @pytest.mark.slow
 def test_only_the_newest_checkpoint_keeps_its_replay_buffer(tmp_path, monkeypatch):
     """Checkpoints at 32, 64 and 96 timesteps: every model is kept, the replay buffer of the
-    newest only (each older one is deleted once a newer checkpoint is complete), and a resume
-    from it reloads that buffer."""
+    newest only (each older one is deleted once a newer checkpoint is complete), and that buffer
+    loads into the newest model with the transitions it held."""
     hp = tiny("sac", "transport", "central")
     hp["checkpoint_freq"] = 32
     out = tmp_path / "run"
