@@ -550,6 +550,12 @@ def _restore_evaluations(cb, path: pathlib.Path, upto: int) -> None:
 
 
 # ---------------------------------------------------------------------- files
+def finished(out: pathlib.Path) -> bool:
+    """Whether DIR holds a finished training: its ``training.json`` and ``final_model.zip``
+    (``train`` writes them last, so a killed run never has both)."""
+    return (out / "training.json").is_file() and (out / "final_model.zip").is_file()
+
+
 def latest_checkpoint(out: pathlib.Path) -> tuple[int, pathlib.Path] | None:
     """The newest complete checkpoint in DIR/checkpoints: (timesteps, path), or None."""
     found = []
@@ -655,8 +661,8 @@ def train(cfg: TrainConfig, out: os.PathLike, progress_bar: bool = True, resume:
 
     out = pathlib.Path(out)
     hp = cfg.hyperparams
-    if (out / "training.json").is_file() and (out / "final_model.zip").is_file():
-        return json.loads((out / "training.json").read_text())  # finished: nothing to do
+    if finished(out):
+        return json.loads((out / "training.json").read_text())  # nothing to do
     out.mkdir(parents=True, exist_ok=True)
     if not resume:
         atomic_write(out / "config.yml", yaml.safe_dump(cfg.to_dict(), sort_keys=False))

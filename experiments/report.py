@@ -267,12 +267,12 @@ def _save(fig, plt, run_dir: pathlib.Path, name: str, dpi: int = 100) -> None:
     atomic_write(run_dir / "plots" / name, buf.getvalue())
 
 
-def _load_npz(path: pathlib.Path) -> dict | None:
+def load_npz(path: pathlib.Path) -> dict | None:
     """The arrays of ``path``, or None when it is missing or unreadable."""
     if not path.is_file():
         return None
-    try:
-        with np.load(path) as f:
+    try:  # opened here: np.load leaves the file it opened open when the zip is torn
+        with open(path, "rb") as fh, np.load(fh) as f:
             return {k: np.asarray(f[k]) for k in f.files}
     except Exception:  # a torn or foreign file (BadZipFile, ValueError, OSError ...)
         return None
@@ -311,7 +311,7 @@ def _learning_curves(exp, run_dir, rows, results, section: Section) -> None:
                     continue
                 runs = []
                 for seed in exp.training_seeds:
-                    data = _load_npz(run_dir / "models" / _unit(p.label, task, sc.label, seed) / "eval" / "evaluations.npz")
+                    data = load_npz(run_dir / "models" / _unit(p.label, task, sc.label, seed) / "eval" / "evaluations.npz")
                     if data is not None and "timesteps" in data and "results" in data and len(data["timesteps"]):
                         runs.append(data)
                 if runs:
@@ -455,7 +455,7 @@ def _trajectories(exp, run_dir, rows, results, section: Section) -> None:
     for sc in exp.scenarios:
         entries = []  # (label, trajectory, style)
         if expert is not None:
-            traj = _load_npz(run_dir / "evals" / f"{expert}-{sc.label}.traj.npz")
+            traj = load_npz(run_dir / "evals" / f"{expert}-{sc.label}.traj.npz")
             if traj is not None and "robot_poses" in traj:
                 entries.append((expert if expert == "expert" else f"{expert} (expert)", traj, "-", "black"))
             else:
@@ -463,7 +463,7 @@ def _trajectories(exp, run_dir, rows, results, section: Section) -> None:
         best = _best_learned(rows, sc.label)
         if best is not None:
             uid = _unit(best["policy"], best["task"], sc.label, min(best["seeds"]))
-            traj = _load_npz(run_dir / "evals" / f"{uid}.traj.npz")
+            traj = load_npz(run_dir / "evals" / f"{uid}.traj.npz")
             if traj is not None and "robot_poses" in traj:
                 entries.append((f"{best['policy']}, {best['task']} (best learned, seed {min(best['seeds'])}, "
                                 f"success {best['success_rate']:.2f})", traj, "--", "tab:purple"))
@@ -545,7 +545,7 @@ def _tracking(exp, run_dir, rows, results, section: Section) -> None:
                        for p in _learned(exp) if "track" in p.tasks]
         missing = []
         for label, uid, colour in candidates:
-            traj = _load_npz(run_dir / "evals" / f"{uid}.traj.npz")
+            traj = load_npz(run_dir / "evals" / f"{uid}.traj.npz")
             errors = None if traj is None else traj.get("tracking_errors")
             if errors is None or errors.ndim != 2 or errors.shape[0] == 0:
                 missing.append(label.split(" (")[0])

@@ -104,10 +104,10 @@ def run_unit(unit: Unit, exp: Experiment, run_dir: pathlib.Path) -> str:
 
 
 def _train_unit(unit: Unit, exp: Experiment, run_dir: pathlib.Path) -> str:
-    from baselines.train import TrainConfig, load_hyperparams, train
+    from baselines.train import TrainConfig, finished, load_hyperparams, train
 
     out = run_dir / "models" / unit.id
-    if (out / "training.json").is_file() and (out / "final_model.zip").is_file():
+    if finished(out):
         result = json.loads((out / "training.json").read_text())
         return f"done earlier: {result['timesteps']} timesteps"
     p = unit.policy

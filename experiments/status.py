@@ -7,8 +7,8 @@ The run folder is found as ``--resume`` finds it (``--out DIR``, else the newest
 ``Experiment.units`` (trainings before their evaluations):
 
 * a training (``models/<unit>/``, ``baselines.train``'s outputs) is ``done`` when it has its
-  ``training.json`` and ``final_model.zip`` (the runner's own check), then with its timesteps, wall
-  time and sessions; ``started`` when its ``config.yml`` is there, then with
+  ``training.json`` and ``final_model.zip`` (``baselines.train.finished``), then with its
+  timesteps, wall time and sessions; ``started`` when its ``config.yml`` is there, then with
 
   - the timesteps of its newest log row (the last row of the newest
     ``logs/session_<k>/progress.csv``, SB3's ``time/total_timesteps``) against the budget;
@@ -41,6 +41,7 @@ import time
 import numpy as np
 
 from .config import Experiment, Unit
+from .report import load_npz
 
 _SESSION = re.compile(r"^session_(\d+)$")
 
@@ -91,28 +92,28 @@ def _last_log_row(folder: pathlib.Path) -> tuple[dict, pathlib.Path] | None:
 
 
 def _last_evaluation(path: pathlib.Path) -> tuple[int, float] | None:
-    """(timesteps, success rate) of the last evaluation in an EvalCallback's evaluations.npz."""
-    if not path.is_file():
+    """(timesteps, success rate) of the last evaluation in an EvalCallback's evaluations.npz
+    (read as the report reads it: SB3 rewrites the file in place, so a running training's may
+    be torn, which gives None)."""
+    data = load_npz(path)
+    if data is None or "successes" not in data or len(data["timesteps"]) == 0 or data["successes"].size == 0:
         return None
-    with np.load(path) as data:
-        if "successes" not in data or len(data["timesteps"]) == 0 or data["successes"].size == 0:
-            return None
-        return int(data["timesteps"][-1]), float(np.mean(data["successes"][-1]))
+    return int(data["timesteps"][-1]), float(np.mean(data["successes"][-1]))
 
 
 def _training_status(unit: Unit, run_dir: pathlib.Path) -> UnitStatus:
+    from baselines.train import finished, latest_checkpoint
+
     folder = run_dir / "models" / unit.id
     budget = unit.policy.budget(unit.scenario.label)
-    if (folder / "training.json").is_file() and (folder / "final_model.zip").is_file():
+    if finished(folder):
         result = json.loads((folder / "training.json").read_text())
         return UnitStatus(unit.id, "train", "done", timesteps=result["timesteps"], budget=budget,
                           wall_s=result["wall_time_s"], sessions=len(result.get("sessions", [])) or None,
                           evaluation=_last_evaluation(folder / "eval" / "evaluations.npz"))
     if not (folder / "config.yml").is_file():
         return UnitStatus(unit.id, "train", "to do", budget=budget)
-    from baselines.train import latest_checkpoint  # the checkpoint --resume continues from
-
-    newest = latest_checkpoint(folder)
+    newest = latest_checkpoint(folder)  # the checkpoint --resume continues from
     row = _last_log_row(folder)
     return UnitStatus(unit.id, "train", "started", budget=budget,
                       timesteps=int(float(row[0]["time/total_timesteps"])) if row else None,

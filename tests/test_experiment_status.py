@@ -92,6 +92,12 @@ def test_status_follows_a_run_through_a_stop_and_the_resume(tmp_path, capsys):
     assert rows[(UNIT, "eval")].state == "waiting" and _line(lines, UNIT, "eval").endswith(f"waiting  for {UNIT}")
     assert rows[("expert-push", "eval")].state == "done"
     assert lines[-1].startswith("--resume runs what is left")
+    # a torn evaluations.npz (SB3 rewrites it in place while the training runs): no evaluation
+    npz = model / "eval" / "evaluations.npz"
+    npz.write_bytes(npz.read_bytes()[:100])
+    rows, lines = _status(config, out, capsys)
+    assert rows[(UNIT, "train")].evaluation is None and rows[(UNIT, "train")].checkpoint == 300
+    assert "last evaluation" not in _line(lines, UNIT, "train")
 
     # never started: the training to do, with its budget
     for path in sorted(model.rglob("*"), reverse=True):
