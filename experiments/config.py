@@ -232,6 +232,14 @@ class PolicySpec:
         return cls(name, label, wrapper, steps, hyper, tuple(ptasks))
 
 
+def unit_id(label: str, scenario: str, task: str | None = None, seed: int | None = None) -> str:
+    """A unit's name, its folder under ``models/`` and its ``evals/`` file: ``label-scenario``
+    for a fixed policy (no task and seed), ``label-task-scenario-sSEED`` for a learned one."""
+    if (task is None) != (seed is None):
+        raise ValueError(f"a unit id takes a task and a seed or neither, got task={task!r}, seed={seed!r}")
+    return f"{label}-{scenario}" if task is None else f"{label}-{task}-{scenario}-s{seed}"
+
+
 @dataclasses.dataclass(frozen=True)
 class Unit:
     """One piece of work: ``kind`` "train" or "eval"."""
@@ -239,7 +247,7 @@ class Unit:
     kind: str
     """Either "train" (a model) or "eval" (a policy's evaluation on a scenario)."""
     id: str
-    """Unique name: ``label-scenario`` (fixed policies) or ``label-task-scenario-sSEED``."""
+    """Unique name (``unit_id``): ``label-scenario`` (fixed policies) or ``label-task-scenario-sSEED``."""
     policy: PolicySpec
     scenario: Scenario
     task: str | None
@@ -330,13 +338,13 @@ class Experiment:
         for sc in self.scenarios:
             for p in self.policies:
                 if p.fixed:
-                    evals.append(Unit("eval", f"{p.label}-{sc.label}", p, sc, None, None))
+                    evals.append(Unit("eval", unit_id(p.label, sc.label), p, sc, None, None))
                     continue
                 if p.budget(sc.label) is None:
                     continue  # per-scenario budgets without this scenario
                 for task in p.tasks:
                     for seed in self.training_seeds:
-                        uid = f"{p.label}-{task}-{sc.label}-s{seed}"
+                        uid = unit_id(p.label, sc.label, task, seed)
                         train.append(Unit("train", uid, p, sc, task, seed))
                         evals.append(Unit("eval", uid, p, sc, task, seed, depends=uid))
         return train + evals

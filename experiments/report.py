@@ -39,6 +39,7 @@ import numpy as np
 from envs.files import atomic_write
 from envs.transport.palette import ROBOT_COLOURS
 
+from .config import unit_id
 from .evaluate import FIXED_POLICIES
 from .machine import features_text, machine_line
 from .plots import draw_outline, draw_world, figure_module, frame_arena, object_outline, role_name
@@ -290,10 +291,6 @@ def _colour(exp, label: str) -> str:
     return POLICY_COLOURS[labels.index(label) % len(POLICY_COLOURS)] if label in labels else "0.3"
 
 
-def _unit(label: str, task: str, scenario: str, seed: int) -> str:
-    return f"{label}-{task}-{scenario}-s{seed}"
-
-
 # ---------------------------------------------------------------------- 1. learning curves
 def _learning_curves(exp, run_dir, rows, results, section: Section) -> None:
     from matplotlib.ticker import FuncFormatter
@@ -311,7 +308,7 @@ def _learning_curves(exp, run_dir, rows, results, section: Section) -> None:
                     continue
                 runs = []
                 for seed in exp.training_seeds:
-                    data = load_npz(run_dir / "models" / _unit(p.label, task, sc.label, seed) / "eval" / "evaluations.npz")
+                    data = load_npz(run_dir / "models" / unit_id(p.label, sc.label, task, seed) / "eval" / "evaluations.npz")
                     if data is not None and "timesteps" in data and "results" in data and len(data["timesteps"]):
                         runs.append(data)
                 if runs:
@@ -462,7 +459,7 @@ def _trajectories(exp, run_dir, rows, results, section: Section) -> None:
                 section.notes.append(f"{sc.label}: no expert trajectory (evals/{expert}-{sc.label}.traj.npz)")
         best = _best_learned(rows, sc.label)
         if best is not None:
-            uid = _unit(best["policy"], best["task"], sc.label, min(best["seeds"]))
+            uid = unit_id(best["policy"], sc.label, best["task"], min(best["seeds"]))
             traj = load_npz(run_dir / "evals" / f"{uid}.traj.npz")
             if traj is not None and "robot_poses" in traj:
                 entries.append((f"{best['policy']}, {best['task']} (best learned, seed {min(best['seeds'])}, "
@@ -541,7 +538,7 @@ def _tracking(exp, run_dir, rows, results, section: Section) -> None:
         candidates = [] if expert is None else [(expert if expert == "expert" else f"{expert} (expert)",
                                                  f"{expert}-{sc.label}", "black")]
         candidates += [(f"{p.label} (track, seed {min(exp.training_seeds)})",
-                        _unit(p.label, "track", sc.label, min(exp.training_seeds)), _colour(exp, p.label))
+                        unit_id(p.label, sc.label, "track", min(exp.training_seeds)), _colour(exp, p.label))
                        for p in _learned(exp) if "track" in p.tasks]
         missing = []
         for label, uid, colour in candidates:

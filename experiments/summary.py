@@ -40,6 +40,8 @@ import pathlib
 
 import numpy as np
 
+from .config import unit_id
+
 SUMMARY_KEYS = ("policy", "algo", "wrapper", "scenario", "task", "success_rate", "success_ci95",
                 "mean_goal_distance_covered", "goal_distance_covered_ci95", "mean_episode_time_s", "tracking_rmse_m",
                 "reference_rmse_m", "collisions", "training_steps", "training_wall_s", "seeds", "episodes", "units")
@@ -94,7 +96,7 @@ def summary_rows(exp, run_dir: pathlib.Path, results: dict[str, dict]) -> list[d
                 fixed = p.fixed
                 if not fixed and task not in p.tasks:
                     continue
-                ids = [f"{p.label}-{sc.label}"] if fixed else [f"{p.label}-{task}-{sc.label}-s{s}" for s in exp.training_seeds]
+                ids = [unit_id(p.label, sc.label)] if fixed else [unit_id(p.label, sc.label, task, s) for s in exp.training_seeds]
                 units = [results[i] for i in ids if i in results]
                 if len(units) < len(ids):
                     continue  # not evaluated (yet)

@@ -20,7 +20,7 @@ import yaml
 
 from baselines.train import load_hyperparams
 from experiments import run as runner
-from experiments.config import ConfigError, load_config
+from experiments.config import ConfigError, load_config, unit_id
 from experiments.machine import features_text, machine_line
 from experiments.summary import SUMMARY_KEYS, summary_rows, t_interval, wilson_interval
 
@@ -261,6 +261,37 @@ def test_resume_accepts_its_own_config_with_per_scenario_budgets(tmp_path):
     changed.write_text(path.read_text().replace("300", "400"))
     with pytest.raises(ConfigError, match="differs"):
         runner._run_folder(load_config(changed), out, resume=True)
+
+
+def test_unit_ids_name_the_folders_the_summary_reads(tmp_path):
+    """Experiment.units() and the summary name a unit alike (experiments.config.unit_id): a
+    fixed policy ``label-scenario``, a learned one ``label-task-scenario-sSEED`` for each task,
+    scenario and training seed; a task without a seed (or the reverse) is an error."""
+    path = write_yaml(tmp_path / "ids.yaml", {
+        "name": "ids", "scenarios": ["paper_convex", {"name": "random", "seeds": [0, 1]}],
+        "tasks": ["transport", "track"], "training_seeds": [3, 5],
+        "policies": ["expert", {"name": "ppo", "label": "mine", "timesteps": 300}]})
+    exp = load_config(path)
+    units = exp.units()
+    learned = [f"mine-{t}-{sc}-s{s}" for sc in ("paper_convex", "random") for t in ("transport", "track") for s in (3, 5)]
+    assert [u.id for u in units if u.kind == "train"] == learned
+    assert [u.id for u in units if u.kind == "eval"] == ["expert-paper_convex", *learned[:4], "expert-random", *learned[4:]]
+    assert all(u.depends == u.id for u in units if u.kind == "eval" and u.task is not None)
+    episode = {"success": True, "episode_time_s": 100.0, "collisions": 0, "goal_distance_covered": 1.0}
+    results = {u.id: {"success_rate": 1.0, "mean_tracking_rmse_m": None, "mean_reference_rmse_m": None,
+                      "per_episode": [episode]} for u in units if u.kind == "eval"}
+    for uid in learned:  # the summary reads each learned unit's training.json from its folder, models/<id>/
+        (tmp_path / "models" / uid).mkdir(parents=True)
+        (tmp_path / "models" / uid / "training.json").write_text(json.dumps({"timesteps": 300, "wall_time_s": 1.0}))
+    del results["mine-track-random-s5"]  # one seed not evaluated: no row for its policy, scenario and task
+    rows = summary_rows(exp, tmp_path, results)
+    assert {(r["policy"], r["scenario"], r["task"]) for r in rows if r["policy"] == "mine"} == {
+        ("mine", "paper_convex", "transport"), ("mine", "paper_convex", "track"), ("mine", "random", "transport")}
+    assert {r["units"][0] for r in rows if r["policy"] == "expert"} == {"expert-paper_convex", "expert-random"}
+    with pytest.raises(ValueError, match="task and a seed or neither"):
+        unit_id("mine", "random", "track")
+    with pytest.raises(ValueError, match="task and a seed or neither"):
+        unit_id("mine", "random", seed=0)
 
 
 # ---------------------------------------------------------------------- config errors
