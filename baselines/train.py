@@ -40,7 +40,8 @@ into which SB3's EvalCallback copies the training statistics before every evalua
 saved model ``X.zip`` then has its statistics beside it, ``X_vecnormalize.pkl``
 (``VecNormalize.save``; ``vecnormalize_path``): ``final_model``, ``best_model`` (saved when
 the EvalCallback saves a new best, so they are the statistics of that moment) and each
-checkpoint (written atomically before its zip, as the replay buffer is); ``--resume`` reloads
+checkpoint (written atomically before its zip, as the replay buffer and the checkpoint's json
+are); ``--resume`` reloads
 the checkpoint's (``VecNormalize.load``), so the running statistics carry on.
 ``baselines.policies.LearnedPolicy`` applies the observation normalization at evaluation.
 Not for bc and bc_ppo (the clone is fitted on raw observations).
@@ -94,7 +95,11 @@ Written to DIR:
   ``logs/session_<k>/`` (SB3's progress.csv and TensorBoard events);
 * ``demos.npz`` and ``bc.json`` (losses) for bc and bc_ppo;
 * ``training.json``: timesteps, wall time, SB3 fps (env steps per second of learning, over all
-  sessions), per-session figures.
+  sessions), per-session figures (``sessions``: each session's timesteps and learning time that
+  the final model builds on; a session that was stopped is there up to its newest checkpoint,
+  which the next session resumed from, and one stopped before its first checkpoint is not
+  there). Each checkpoint's ``rl_model_<N>_steps.json`` holds the wall time and the sessions up
+  to it.
 
 Seeds: ``--seed S`` seeds SB3 (torch, numpy, random: ``set_random_seed``); training game g is
 reset first with ``1_000_000 + 1000 S + g``, the eval env with ``2_000_000 + 1000 S``
@@ -464,9 +469,10 @@ def _callbacks(cfg: TrainConfig, hp: dict, out: pathlib.Path, eval_env, session:
             return True
 
     class AtomicCheckpoint(BaseCallback):
-        """Every ``freq`` timesteps: the replay buffer (off-policy) and the ``VecNormalize``
-        statistics (``normalize``), then the model, each atomically; then
-        ``rl_model_<N>_steps.json`` (wall time so far); then the older checkpoints' replay
+        """Every ``freq`` timesteps: the replay buffer (off-policy), the ``VecNormalize``
+        statistics (``normalize``) and ``rl_model_<N>_steps.json`` (wall time and the sessions
+        so far, ``_sessions_to``), then the model, each atomically, so that a checkpoint's zip
+        (``latest_checkpoint``) comes with all of them; then the older checkpoints' replay
         buffers are deleted (a resume reloads the newest only)."""
 
         def __init__(self, freq: int):
@@ -486,9 +492,10 @@ def _callbacks(cfg: TrainConfig, hp: dict, out: pathlib.Path, eval_env, session:
                 if hasattr(self.model, "replay_buffer") and self.model.replay_buffer is not None:
                     atomic_save(self.model.save_replay_buffer, folder / f"rl_model_{n}_steps_replay_buffer.pkl")
                 save_normalization(self.model, folder / f"rl_model_{n}_steps.zip")
-                atomic_save(self.model.save, folder / f"rl_model_{n}_steps.zip")
-                state = {"timesteps": n, "wall_time_s": session["prior_wall_s"] + time.perf_counter() - session["start"]}
+                state = {"timesteps": n, "wall_time_s": session["prior_wall_s"] + time.perf_counter() - session["start"],
+                         "sessions": _sessions_to(session, n)}
                 write_json(folder / f"rl_model_{n}_steps.json", state)
+                atomic_save(self.model.save, folder / f"rl_model_{n}_steps.zip")
                 for path in folder.glob("rl_model_*_steps_replay_buffer.pkl"):
                     m = _BUFFER.fullmatch(path.name)
                     if m and int(m.group(1)) < n:
@@ -507,6 +514,20 @@ def _callbacks(cfg: TrainConfig, hp: dict, out: pathlib.Path, eval_env, session:
         _restore_evaluations(eval_cb, out / "eval" / "evaluations.npz", session["start_timesteps"])
         callbacks.append(eval_cb)
     return callbacks
+
+
+def _sessions_to(session: dict, timesteps: int, now: float | None = None) -> list[dict]:
+    """The sessions before this one (``session["prior"]``) and this one up to ``timesteps``:
+    ``session`` (its index), ``start_timesteps``, ``end_timesteps``, ``learn_s`` (seconds in
+    SB3's ``learn`` from ``session["learn_start"]`` to ``now``, ``time.perf_counter()``
+    readings; ``now`` None: the present; 0 when it did not learn) and ``fps`` (its env steps
+    per second of learning; None for none)."""
+    now = time.perf_counter() if now is None else now
+    learn_s = now - session["learn_start"] if "learn_start" in session else 0.0
+    learned = timesteps - session["start_timesteps"]
+    return session["prior"] + [{"session": session["index"], "start_timesteps": session["start_timesteps"],
+                                "end_timesteps": int(timesteps), "learn_s": learn_s,
+                                "fps": learned / learn_s if learn_s > 0 else None}]
 
 
 def save_normalization(model, model_path: pathlib.Path) -> None:
@@ -673,12 +694,15 @@ def train(cfg: TrainConfig, out: os.PathLike, progress_bar: bool = True, resume:
     k = len(sessions)
     found = latest_checkpoint(out) if resume else None
     start_timesteps = found[0] if found else 0
-    prior_wall = 0.0
+    prior_wall, prior = 0.0, []
     if found:
         state_file = found[1].with_suffix(".json")
         if state_file.is_file():
-            prior_wall = float(json.loads(state_file.read_text())["wall_time_s"])
-    session = {"start": time.perf_counter(), "prior_wall_s": prior_wall, "start_timesteps": start_timesteps}
+            state = json.loads(state_file.read_text())
+            # a checkpoint written before the json recorded its sessions: those are not known
+            prior_wall, prior = float(state["wall_time_s"]), state.get("sessions", [])
+    session = {"start": time.perf_counter(), "prior_wall_s": prior_wall, "start_timesteps": start_timesteps,
+               "index": k, "prior": prior}
     normalize = normalize_kwargs(cfg.algo, hp)
     stats = vecnormalize_path(found[1]) if found and normalize else None
     if stats is not None and not stats.is_file():
@@ -705,13 +729,12 @@ def train(cfg: TrainConfig, out: os.PathLike, progress_bar: bool = True, resume:
         model = _new_model(cfg, hp, env)
     model.set_logger(configure(str(out / "logs" / f"session_{k}"), ["csv", "tensorboard"]))
     rl_steps = 0 if cfg.algo == "bc" else cfg.timesteps
-    learn_s = 0.0
+    learn_end = None
     if rl_steps > model.num_timesteps:
         eval_env = _normalized(make_vec_env(cfg, 1, EVAL_SEED + SEED_STRIDE * cfg.seed, out / "monitor" / f"eval_s{k}",
                                             batched=hp["n_envs"] > 1, evaluation=True), normalize, training=False)
         callbacks = _callbacks(cfg, hp, out, eval_env, session)
-        tic = time.perf_counter()
-        before = model.num_timesteps
+        session["learn_start"] = time.perf_counter()
         warmup = min(int(hp.get("critic_warmup", 0)), rl_steps) if cfg.algo == "bc_ppo" else 0
         fresh = not found
         if model.num_timesteps < warmup:  # the clone's critic learns its returns; the actor stays the clone
@@ -722,11 +745,8 @@ def train(cfg: TrainConfig, out: os.PathLike, progress_bar: bool = True, resume:
         if rl_steps > model.num_timesteps:
             model.learn(total_timesteps=rl_steps - model.num_timesteps, callback=callbacks, progress_bar=progress_bar,
                         reset_num_timesteps=fresh, tb_log_name="tb")
-        learn_s = time.perf_counter() - tic
-        learned = model.num_timesteps - before
+        learn_end = time.perf_counter()
         eval_env.close()
-    else:
-        learned = 0
     save_normalization(model, out / "final_model.zip")
     atomic_save(model.save, out / "final_model.zip")
     if not (out / "best_model.zip").is_file():
@@ -734,9 +754,7 @@ def train(cfg: TrainConfig, out: os.PathLike, progress_bar: bool = True, resume:
         atomic_save(model.save, out / "best_model.zip")  # no evaluation ran: the final model
     env.close()
     model.logger.close()  # SB3 leaves progress.csv and the TensorBoard writer open otherwise
-    previous = json.loads((out / "training_sessions.json").read_text()) if (out / "training_sessions.json").is_file() else []
-    previous.append({"session": k, "start_timesteps": start_timesteps, "end_timesteps": int(model.num_timesteps),
-                     "learn_s": learn_s, "fps": learned / learn_s if learn_s > 0 else None})
+    previous = _sessions_to(session, model.num_timesteps, learn_end)
     write_json(out / "training_sessions.json", previous)
     wall = prior_wall + time.perf_counter() - session["start"]
     bc = bc_history if bc_history is not None else (json.loads((out / "bc.json").read_text()) if (out / "bc.json").is_file() else None)

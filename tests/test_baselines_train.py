@@ -259,8 +259,12 @@ def test_resume_after_sigkill_continues_from_the_newest_checkpoint(tmp_path, cap
     assert not (out / "final_model.zip").exists() and not (out / "training.json").exists()
     start, checkpoint = T.latest_checkpoint(out)
     assert 64 <= start < total
-    state = checkpoint.with_suffix(".json")
-    prior_wall = json.loads(state.read_text())["wall_time_s"] if state.is_file() else 0.0
+    state = json.loads(checkpoint.with_suffix(".json").read_text())
+    prior_wall = state["wall_time_s"]
+    # the checkpoint holds the killed session up to it: session 0, from 0, learning for a time
+    [killed] = state["sessions"]
+    assert (killed["session"], killed["start_timesteps"], killed["end_timesteps"]) == (0, 0, start)
+    assert 0 < killed["learn_s"] < prior_wall and killed["fps"] == pytest.approx(start / killed["learn_s"])
 
     assert T.main(["--resume", str(out), "--no-progress"]) == 0
     assert f"{T.sb3_class('ppo').load(out / 'final_model.zip').num_timesteps} timesteps" in capsys.readouterr().out
@@ -269,11 +273,16 @@ def test_resume_after_sigkill_continues_from_the_newest_checkpoint(tmp_path, cap
     result = json.loads((out / "training.json").read_text())
     assert result["resumed"] is True and result["timesteps"] == model.num_timesteps
     assert result["wall_time_s"] > prior_wall
-    # The killed session left no record; the one recorded session is the resumed one (session
-    # 1: logs/session_0 is the killed one's), starting at the newest checkpoint.
-    [session] = result["sessions"]
+    # The killed session is recorded up to the checkpoint the resume went on from (its work
+    # after it was done again); then the resumed one (session 1: logs/session_0 is the killed
+    # one's), from that checkpoint to the end. The fps is over both.
+    [first, session] = result["sessions"]
+    assert first == killed
     assert session["session"] == 1 and session["start_timesteps"] == start > 0
-    assert session["end_timesteps"] == model.num_timesteps
+    assert session["end_timesteps"] == model.num_timesteps and session["learn_s"] > 0
+    learn_s = killed["learn_s"] + session["learn_s"]
+    assert result["fps"] == pytest.approx(model.num_timesteps / learn_s)
+    assert json.loads((out / "training_sessions.json").read_text()) == result["sessions"]
     assert (out / "logs" / "session_1").is_dir() and (out / "monitor" / "train_s1_0.monitor.csv").is_file()
     assert T.read_config(out).timesteps == total and T.read_config(out).seed == 1
 
@@ -315,7 +324,10 @@ def test_off_policy_resume_reloads_the_replay_buffer(runs, tmp_path, monkeypatch
     # SB3 (2.9) runs callbacks before it stores the step's transition: 63 of the 64 are kept.
     [(name, size)] = loaded
     assert name == "rl_model_64_steps_replay_buffer.pkl" and 63 <= size <= 64
-    assert result["resumed"] is True and [(s["start_timesteps"], s["end_timesteps"]) for s in result["sessions"]] == [(64, 120)]
+    # the first session up to the checkpoint at 64 (as its json recorded it), then the resumed one
+    assert result["resumed"] is True
+    assert [(s["session"], s["start_timesteps"], s["end_timesteps"]) for s in result["sessions"]] == [(0, 0, 64), (1, 64, 120)]
+    assert result["sessions"][0] == json.loads((out / "checkpoints" / "rl_model_64_steps.json").read_text())["sessions"][0]
     assert cls.load(out / "final_model.zip", device="cpu").num_timesteps == 120
 
 

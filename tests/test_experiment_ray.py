@@ -19,6 +19,7 @@ import zipfile
 import pytest
 import ray
 
+from baselines.train import latest_checkpoint
 from experiments import ray_backend
 from experiments import run as runner
 
@@ -166,7 +167,7 @@ def test_a_worker_killed_in_a_training_is_retried_and_resumes(tmp_path, ray_clus
     deadline = time.monotonic() + 120
     killed = None
     try:
-        while not list((unit / "checkpoints").glob("rl_model_*_steps.json")):
+        while latest_checkpoint(unit) is None:  # a complete checkpoint: its zip, written last
             assert thread.is_alive() and time.monotonic() < deadline, f"no checkpoint: {errors}"
             time.sleep(0.05)
         workers = _unit_workers()  # the worker training this unit
@@ -180,8 +181,10 @@ def test_a_worker_killed_in_a_training_is_retried_and_resumes(tmp_path, ray_clus
     assert killed and not (unit / "final_model.zip.tmp").exists()
     result = json.loads((unit / "training.json").read_text())
     assert result["resumed"] is True and result["timesteps"] >= 6000
-    (session,) = result["sessions"]  # the killed session recorded none; the retry is session 1
-    assert session["session"] == 1 and session["start_timesteps"] >= 150  # it went on from a checkpoint
+    # the killed session up to the checkpoint the retry (session 1) went on from, then the retry
+    killed, session = result["sessions"]
+    assert (killed["session"], killed["start_timesteps"]) == (0, 0) and session["session"] == 1
+    assert session["start_timesteps"] == killed["end_timesteps"] >= 150
     assert "(resumed)" in capsys.readouterr().out
     rows = json.loads((out / "summary.json").read_text())
     assert [r["policy"] for r in rows] == ["ppo"] and rows[0]["training_steps"] >= 6000
