@@ -7,7 +7,8 @@ push_turn and approach at 2M steps, beside the tiers run's 500k rows),
 docs/results/tiers_push_turn_bc/ (the push tier's BC and BC -> PPO units on push_turn) and the
 track tier's runs (the track task on random scenarios): docs/results/tiers_track/,
 tiers_track_sac/, tiers_track_sac_shared/, tiers_track_central/, tiers_track_5m/,
-tiers_track_central_5m/, tiers_track_central_5m_withheld/ and tiers_track_bc_ppo_5m/; the
+tiers_track_central_5m/, tiers_track_central_5m_withheld/, tiers_track_bc_ppo_5m/ and
+tiers_track_sac_shared_5m/; the
 randomized track run at 5M robot-steps, tiers_track_dr_5m/, against tiers_track_dr/; and the
 track tier in torque mode, tiers_track_torque/ (another action mode: its rows stay out of the
 tier's table, and the tier's committed model is velocity mode's) with what its clone reads,
@@ -38,11 +39,13 @@ def _summary(run: str) -> list[dict]:
 
 
 TRACK_RUNS = ("tiers_track", "tiers_track_sac", "tiers_track_sac_shared", "tiers_track_central", "tiers_track_5m",
-              "tiers_track_central_5m", "tiers_track_central_5m_withheld", "tiers_track_bc_ppo_5m")
+              "tiers_track_central_5m", "tiers_track_central_5m_withheld", "tiers_track_bc_ppo_5m",
+              "tiers_track_sac_shared_5m")
 """The nominal track tier's runs: the main one, and SAC on the centralized and the shared
 wrappers, PPO on the centralized wrapper, PPO on the shared and the centralized wrappers at 5M
 robot-steps of simulated time (the centralized one also with the bonus withheld while the
-references wait) and BC -> PPO at 5M robot-steps, each run on its own with the SMC anchor."""
+references wait), BC -> PPO and SAC on the shared wrapper at 5M robot-steps, each run on its own
+with the SMC anchor."""
 
 
 def tier_rows() -> list[tuple[str, dict]]:
@@ -207,6 +210,33 @@ def test_the_withheld_bonus_run_trains_the_central_5m_run_s_units_with_that_opti
     assert rows["ppo"]["units"] == before["ppo"]["units"] and rows["ppo"]["seeds"] == [0, 1, 2]
     assert rows["ppo"]["training_steps"] == before["ppo"]["training_steps"] == 1_667_072
     assert_anchors_reproduce("tiers_track_central_5m_withheld", "tiers_track_central_5m", ("expert",), 20)
+
+
+def test_the_5m_sac_run_trains_the_shared_sac_run_s_units_longer_in_resumed_sessions():
+    """tiers_track_sac_shared_5m trained tiers_track_sac_shared's SAC units (the same unit names
+    and seeds) at 5M robot-steps instead of 1.5M with tiers_track_sac_shared_5m.yml (the shipped-
+    config test checks that it differs by its checkpoints alone), stopped and resumed twice:
+    each seed's training.json ends its sessions at its timesteps, each starting where the one
+    before ended, and its wall time spans the stopped sessions too. Its checkpoints came before
+    they recorded their sessions (baselines.train), so the list starts at the checkpoint its
+    last session resumed from. Its SMC row is tiers_track_sac_shared's (both written on an AMD
+    EPYC: to the last bit)."""
+    config = yaml.safe_load((RESULTS / "tiers_track_sac_shared_5m" / "config.yml").read_text())
+    (sac,) = [p for p in config["policies"] if p["label"] == "sac_shared"]
+    assert sac["hyperparams"] == "experiments/configs/tiers_track_sac_shared_5m.yml" and sac["timesteps"] == 5_000_000
+    rows = {row["policy"]: row for row in _summary("tiers_track_sac_shared_5m")}
+    before = {row["policy"]: row for row in _summary("tiers_track_sac_shared")}
+    assert set(rows) == set(before) == {"expert", "sac_shared"}
+    assert rows["sac_shared"]["units"] == before["sac_shared"]["units"] and rows["sac_shared"]["seeds"] == [0, 1, 2]
+    assert rows["sac_shared"]["training_steps"] >= 5_000_000 and before["sac_shared"]["training_steps"] == 1_500_000
+    for unit in rows["sac_shared"]["units"]:
+        trained = json.loads((RESULTS / "tiers_track_sac_shared_5m" / "training" / f"{unit}.json").read_text())
+        sessions = trained["sessions"]
+        assert trained["resumed"] and 0 < sessions[0]["start_timesteps"] < 5_000_000
+        assert all(a["end_timesteps"] == b["start_timesteps"] for a, b in zip(sessions, sessions[1:])), unit
+        assert sessions[-1]["end_timesteps"] == trained["timesteps"] >= 5_000_000
+        assert trained["wall_time_s"] > sum(s["learn_s"] for s in sessions) + 3600  # the earlier sessions' hours
+    assert_anchors_reproduce("tiers_track_sac_shared_5m", "tiers_track_sac_shared", ("expert",), 20)
 
 
 def test_the_randomized_5m_track_run_fine_tunes_the_randomized_tier_s_units_and_its_anchor_reproduces():
