@@ -41,8 +41,8 @@ saved model ``X.zip`` then has its statistics beside it, ``X_vecnormalize.pkl``
 (``VecNormalize.save``; ``vecnormalize_path``): ``final_model``, ``best_model`` (saved when
 the EvalCallback saves a new best, so they are the statistics of that moment) and each
 checkpoint (written atomically before its zip, as the replay buffer and the checkpoint's json
-are); ``--resume`` reloads
-the checkpoint's (``VecNormalize.load``), so the running statistics carry on.
+are); ``--resume`` reloads the checkpoint's (``VecNormalize.load``), so the running statistics
+carry on.
 ``baselines.policies.LearnedPolicy`` applies the observation normalization at evaluation.
 Not for bc and bc_ppo (the clone is fitted on raw observations).
 
