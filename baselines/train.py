@@ -755,7 +755,6 @@ def train(cfg: TrainConfig, out: os.PathLike, progress_bar: bool = True, resume:
     env.close()
     model.logger.close()  # SB3 leaves progress.csv and the TensorBoard writer open otherwise
     previous = _sessions_to(session, model.num_timesteps, learn_end)
-    write_json(out / "training_sessions.json", previous)
     wall = prior_wall + time.perf_counter() - session["start"]
     bc = bc_history if bc_history is not None else (json.loads((out / "bc.json").read_text()) if (out / "bc.json").is_file() else None)
     bc_steps = bc["demo_steps"] if bc is not None else 0

@@ -239,7 +239,7 @@ def test_resume_continues_the_running_statistics(central, tmp_path):
     out = tmp_path / "run"
     shutil.copytree(done, out)
     for name in ("final_model.zip", "final_model_vecnormalize.pkl", "best_model.zip", "best_model_vecnormalize.pkl",
-                 "training.json", "training_sessions.json"):
+                 "training.json"):
         (out / name).unlink()
     for path in (out / "checkpoints").iterdir():
         if not path.name.startswith("rl_model_64_steps"):

@@ -150,10 +150,10 @@ def test_tiny_run_writes_its_files_and_a_loadable_model(runs, name, tmp_path):
     assert (out / "logs" / "session_0" / "progress.csv").is_file()
     assert list((out / "monitor").glob("train_s0*.monitor.csv"))
     assert not list(out.rglob("*.tmp"))  # every atomic write was renamed into place
-    sessions = json.loads((out / "training_sessions.json").read_text())
     assert result["timesteps"] >= steps and result["wall_time_s"] > 0
     assert (result["algo"], result["task"], result["wrapper"], result["action_mode"]) == (algo, task, wrapper, mode)
-    assert result["resumed"] is False and result["sessions"] == sessions and len(sessions) == 1
+    [session] = result["sessions"]
+    assert result["resumed"] is False and session["session"] == 0
 
     if algo == "bc":
         bc = json.loads((out / "bc.json").read_text())
@@ -167,7 +167,7 @@ def test_tiny_run_writes_its_files_and_a_loadable_model(runs, name, tmp_path):
         n_rows = 3 if wrapper == "shared" else 1  # VecEnv rows: timesteps advance by this per step
         rollout = 64 * n_rows if cls.__name__ == "PPO" else n_rows
         assert steps <= model.num_timesteps < steps + rollout and result["timesteps"] == model.num_timesteps
-        assert sessions[0]["start_timesteps"] == 0 and sessions[0]["end_timesteps"] == model.num_timesteps
+        assert session["start_timesteps"] == 0 and session["end_timesteps"] == model.num_timesteps
         assert result["fps"] > 0
         marks = sorted(int(p.name.split("_")[2]) for p in (out / "checkpoints").glob("rl_model_*_steps.zip"))
         assert marks and all(b - a >= 64 for a, b in zip([0] + marks, marks))
@@ -282,7 +282,6 @@ def test_resume_after_sigkill_continues_from_the_newest_checkpoint(tmp_path, cap
     assert session["end_timesteps"] == model.num_timesteps and session["learn_s"] > 0
     learn_s = killed["learn_s"] + session["learn_s"]
     assert result["fps"] == pytest.approx(model.num_timesteps / learn_s)
-    assert json.loads((out / "training_sessions.json").read_text()) == result["sessions"]
     assert (out / "logs" / "session_1").is_dir() and (out / "monitor" / "train_s1_0.monitor.csv").is_file()
     assert T.read_config(out).timesteps == total and T.read_config(out).seed == 1
 
@@ -306,7 +305,7 @@ def test_off_policy_resume_reloads_the_replay_buffer(runs, tmp_path, monkeypatch
     _, done, _ = runs.get("sac-central-transport")
     out = tmp_path / "run"
     shutil.copytree(done, out)
-    for name in ("final_model.zip", "best_model.zip", "training.json", "training_sessions.json"):
+    for name in ("final_model.zip", "best_model.zip", "training.json"):
         (out / name).unlink()
     for path in (out / "checkpoints").iterdir():
         if not path.name.startswith("rl_model_64_steps"):
