@@ -218,16 +218,27 @@ def _timing_lines(run_dir: pathlib.Path) -> list[str]:
         except (ValueError, KeyError, TypeError, IndexError):
             sessions = None
     if sessions:
-        kinds = ", ".join(f"{float(x['wall_time_s']):.1f} s" + (" (resumed)" if x.get("resumed") else "") for x in sessions)
-        lines.append(f"* Wall time of the units: {total:.1f} s in {len(sessions)} session(s) ({kinds}); the last "
-                     f"finished {last} (timing.json)")
+        kinds = ", ".join(f"{float(x['wall_time_s']):.1f} s" + _session_kind(x) for x in sessions)
+        end = f"the last finished {last}" if last else "the last stopped"
+        lines.append(f"* Wall time of the units: {total:.1f} s in {len(sessions)} session(s) ({kinds}); {end} "
+                     f"(timing.json)")
         where = sessions[-1]
         if "backend" in where:  # older runs did not record it
             lines.append(f"* Backend of the last session: {where['backend']}, {where.get('cpus')} CPUs on "
                          f"{where.get('nodes')} node(s), --jobs {where.get('jobs')}")
     else:
-        lines.append("* Wall time: not recorded (timing.json is written when the units are done)")
+        lines.append("* Wall time: not recorded (timing.json is written as the units finish)")
     return lines
+
+
+def _session_kind(session: dict) -> str:
+    """How a timing.json session ran, for the report: resumed, and stopped (with no finish
+    time: its wall time is up to its last finished unit)."""
+    kind = ["resumed"] if session.get("resumed") else []
+    if "finished" in session and session["finished"] is None:
+        done, total = session.get("units_done"), session.get("units")
+        kind.append(f"stopped after {done} of {total} units" if done is not None else "stopped")
+    return f" ({', '.join(kind)})" if kind else ""
 
 
 def _versions() -> str:

@@ -47,7 +47,11 @@ no task: they are evaluated once per scenario, and their row is repeated for eve
 * ``summary.json``: one row per (scenario, task, policy), see ``experiments.summary``;
 * ``REPORT.md`` and ``plots/*.png`` (``experiments.report``);
 * ``timing.json``: per session (the first run, each resume) the units' wall time [s], when it
-  finished, ``--jobs``, the backend, and the nodes and CPUs the units ran on.
+  started and finished, the units it did (or found done) of the config's, ``--jobs``, the
+  backend, and the nodes and CPUs the units ran on. It is rewritten after every unit, so a
+  stopped session (killed, or its machine gone) keeps its wall time up to its last finished unit,
+  with ``"finished": null``; within a unit, the trainings' ``training.json`` records stopped
+  sessions up to their checkpoints (``baselines.train``).
 
 Units run in order (training before its evaluation); ``--jobs N`` runs up to N at once in
 worker processes. ``--backend ray`` runs them as Ray tasks instead (``experiments.ray_backend``;
@@ -79,9 +83,17 @@ from collections.abc import Iterator
 import numpy as np
 import yaml
 
-from envs.files import atomic_write
+# the project's modules at the top, not in the functions that use them: a run's driver uses the
+# code it started with, even when the files change during an hours-long run (Ray, optional, is
+# imported for --backend ray only)
+from baselines.train import TrainConfig, finished, load_hyperparams, train
+from envs.files import atomic_write, progress_bar
 
 from .config import ConfigError, Experiment, Unit, load_config
+from .evaluate import evaluate
+from .report import write_report
+from .status import format_status, run_status
+from .summary import summary_rows
 
 BACKENDS = ("local", "ray")
 """Where the units run: ``local`` worker processes (``--jobs``), or ``ray`` tasks
@@ -104,8 +116,6 @@ def run_unit(unit: Unit, exp: Experiment, run_dir: pathlib.Path) -> str:
 
 
 def _train_unit(unit: Unit, exp: Experiment, run_dir: pathlib.Path) -> str:
-    from baselines.train import TrainConfig, finished, load_hyperparams, train
-
     out = run_dir / "models" / unit.id
     if finished(out):
         result = json.loads((out / "training.json").read_text())
@@ -122,8 +132,6 @@ def _train_unit(unit: Unit, exp: Experiment, run_dir: pathlib.Path) -> str:
 
 
 def _eval_unit(unit: Unit, exp: Experiment, run_dir: pathlib.Path) -> str:
-    from .evaluate import evaluate
-
     path = run_dir / "evals" / f"{unit.id}.json"
     if path.is_file():
         result = json.loads(path.read_text())
@@ -161,9 +169,9 @@ def _worker_init() -> None:
 
 
 def _run_units(units: list[Unit], exp: Experiment, run_dir: pathlib.Path, jobs: int, progress: bool,
-               backend: str = "local") -> None:
-    from envs.files import progress_bar
-
+               backend: str = "local", on_unit=None) -> None:
+    """Run ``units`` in order (an evaluation after its training); ``on_unit(k, n)``, if given,
+    is called in this process after each one, with the units done so far and their number."""
     bar = progress_bar(len(units), progress, "units", "unit")
     n = len(units)
     k = 0
@@ -173,6 +181,8 @@ def _run_units(units: list[Unit], exp: Experiment, run_dir: pathlib.Path, jobs: 
         k += 1
         bar.write(f"[{k}/{n}] {unit.kind:<5} {unit.id}: {status} ({seconds:.1f} s)")
         bar.update(1)
+        if on_unit is not None:
+            on_unit(k, n)
 
     if backend == "ray":
         from .ray_backend import run_units
@@ -197,8 +207,8 @@ def _run_units(units: list[Unit], exp: Experiment, run_dir: pathlib.Path, jobs: 
                     if unit.depends is None or unit.depends in done:
                         pending.remove(unit)
                         running[pool.submit(run_unit, unit, exp, run_dir)] = (unit, time.perf_counter())
-                finished, _ = cf.wait(running, return_when=cf.FIRST_COMPLETED)
-                for future in finished:
+                completed, _ = cf.wait(running, return_when=cf.FIRST_COMPLETED)
+                for future in completed:
                     unit, tic = running.pop(future)
                     status = future.result()  # a unit's error stops the run (resume continues it)
                     if unit.kind == "train":
@@ -227,8 +237,6 @@ def _cluster(backend: str, address: str | None, jobs: int) -> Iterator[dict]:
 # ---------------------------------------------------------------------- results
 def write_results(exp: Experiment, run_dir: pathlib.Path, plots: bool = True) -> list[dict]:
     """episodes.csv, summary.json, REPORT.md and the plots, from the files in ``run_dir``."""
-    from .summary import summary_rows
-
     results = {p.stem: json.loads(p.read_text()) for p in sorted((run_dir / "evals").glob("*.json"))}
     buf = io.StringIO()
     fields = ["unit", "policy", "algo", "wrapper", "scenario", "task", "training_seed", "seed", "kind", "success",
@@ -243,8 +251,6 @@ def write_results(exp: Experiment, run_dir: pathlib.Path, plots: bool = True) ->
     atomic_write(run_dir / "episodes.csv", buf.getvalue())
     rows = summary_rows(exp, run_dir, results)
     atomic_write(run_dir / "summary.json", json.dumps(rows, indent=2, allow_nan=False))
-    from .report import write_report
-
     write_report(exp, run_dir, rows, results, plots=plots)
     return rows
 
@@ -292,14 +298,21 @@ def run(config: os.PathLike, out: os.PathLike | None = None, resume: bool = Fals
         if not resume:
             atomic_write(run_dir / "config.yml", yaml.safe_dump(exp.resolved, sort_keys=False))
             atomic_write(run_dir / "command.txt", (command or f"python -m experiments.run {config}") + "\n")
-        tic = time.perf_counter()
-        _run_units(exp.units(), exp, run_dir, jobs, progress, backend)
-        wall = time.perf_counter() - tic
-    timing = run_dir / "timing.json"
-    sessions = json.loads(timing.read_text()) if timing.is_file() else []
-    sessions.append({"wall_time_s": wall, "finished": time.strftime("%Y-%m-%d %H:%M:%S"), "resumed": resume,
-                     "jobs": jobs, **cluster})
-    atomic_write(timing, json.dumps(sessions, indent=2))
+        timing = run_dir / "timing.json"
+        earlier = json.loads(timing.read_text()) if timing.is_file() else []
+        started, tic = time.strftime("%Y-%m-%d %H:%M:%S"), time.perf_counter()
+
+        def record(done: int, total: int, ended: bool) -> None:
+            # this session's entry, rewritten after each unit: a stopped session keeps its wall time
+            # up to its last finished unit ("finished": null)
+            session = {"wall_time_s": time.perf_counter() - tic, "started": started,
+                       "finished": time.strftime("%Y-%m-%d %H:%M:%S") if ended else None,
+                       "units_done": done, "units": total, "resumed": resume, "jobs": jobs, **cluster}
+            atomic_write(timing, json.dumps(earlier + [session], indent=2))
+
+        units = exp.units()
+        _run_units(units, exp, run_dir, jobs, progress, backend, on_unit=lambda k, n: record(k, n, False))
+        record(len(units), len(units), True)
     write_results(exp, run_dir)
     return run_dir
 
@@ -332,8 +345,6 @@ def main(argv=None) -> int:
             given = [a for a in raw if a.startswith("--") and a.split("=")[0] not in ("--status", "--out")]
             if given:
                 raise ConfigError(f"--status takes only --out (got {given[0]})")
-            from .status import format_status, run_status
-
             exp = load_config(args.config)
             run_dir = _run_folder(exp, args.out, resume=True, option="--status")
             print(format_status(run_status(exp, run_dir), run_dir))

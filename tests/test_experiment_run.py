@@ -224,6 +224,21 @@ def test_forward_and_zero_anchors_run_as_fixed_policies(tmp_path):
         f"{p}-paper_convex": rows[p]["mean_goal_distance_covered"] for p in ("expert", "forward", "zero")}
 
 
+def test_the_driver_imports_the_code_it_runs_when_it_starts():
+    """Everything of the project a run calls is imported with experiments.run, not when first
+    used: an hours-long run's driver then writes its summary and report with the code it started
+    with, even when the files change under it (a lazy import of the summary once failed a run at
+    its end, hours in). Ray stays optional: it is imported only for --backend ray."""
+    code = ("import sys; import experiments.run; "
+            "print(sorted(m for m in sys.modules if m.split('.')[0] in ('experiments', 'baselines', 'ray')))")
+    out = subprocess.run([sys.executable, "-c", code], cwd=REPO, capture_output=True, text=True, check=True).stdout
+    loaded = set(eval(out))
+    wanted = {"experiments.config", "experiments.evaluate", "experiments.plots", "experiments.report",
+              "experiments.status", "experiments.summary", "baselines.train"}
+    assert wanted <= loaded, sorted(wanted - loaded)
+    assert not {m for m in loaded if m == "ray" or m.startswith("ray.") or m == "experiments.ray_backend"}
+
+
 def test_resume_needs_the_same_config_and_a_new_run_an_empty_folder(tmp_path, capsys):
     config = fixed_config(tmp_path, scenarios=["paper_convex"], policies=["expert"])
     out = tmp_path / "run"
@@ -637,7 +652,7 @@ def test_resume_after_sigkill_gives_the_uninterrupted_results(tmp_path):
                             cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     deadline = time.monotonic() + 60
     try:
-        while not list((killed / "evals").glob("*.json")):
+        while not (killed / "timing.json").is_file():  # written after the first finished unit
             assert proc.poll() is None, f"the run ended before it was killed: {proc.stderr.read().decode()[-2000:]}"
             assert time.monotonic() < deadline, "no unit finished within 60 s"
             time.sleep(0.02)
@@ -662,8 +677,17 @@ def test_resume_after_sigkill_gives_the_uninterrupted_results(tmp_path):
     assert len(read_csv(killed / "episodes.csv")) == 2 * (1 + 3)  # expert and random on 1 + 3 episodes
     for name, data in finished.items():  # resume kept the finished units rather than redoing them
         assert (killed / "evals" / name).read_bytes() == data
-    sessions = json.loads((killed / "timing.json").read_text())
-    assert len(sessions) == 1 and sessions[0]["resumed"] is True  # the killed session recorded none
+    stopped, resumed = json.loads((killed / "timing.json").read_text())
+    # the killed session, up to its last finished unit: no finish time, the units it had done
+    assert stopped["resumed"] is False and stopped["finished"] is None and stopped["units"] == 4
+    assert 1 <= stopped["units_done"] <= len(finished) and stopped["wall_time_s"] > 0
+    assert time.strptime(stopped["started"], "%Y-%m-%d %H:%M:%S")
+    assert resumed["resumed"] is True and resumed["units_done"] == resumed["units"] == 4
+    assert time.strptime(resumed["finished"], "%Y-%m-%d %H:%M:%S") >= time.strptime(resumed["started"], "%Y-%m-%d %H:%M:%S")
+    total = stopped["wall_time_s"] + resumed["wall_time_s"]
+    assert (f"* Wall time of the units: {total:.1f} s in 2 session(s) ({stopped['wall_time_s']:.1f} s (stopped after "
+            f"{stopped['units_done']} of 4 units), {resumed['wall_time_s']:.1f} s (resumed)); the last finished "
+            f"{resumed['finished']} (timing.json)") in (killed / "REPORT.md").read_text()
     assert sorted(report_links(killed)) == sorted(p.name for p in (killed / "plots").iterdir())
 
 
