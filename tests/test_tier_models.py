@@ -136,23 +136,36 @@ kinds of CPU. Seen: one of the push_turn and approach anchors' 400 episodes (ful
 approach scenario 4, which drives into the walls: 4 against 3), none elsewhere."""
 
 
-def test_the_push_rerun_supersedes_only_the_imitation_rows_and_its_anchors_reproduce():
+def test_the_push_rerun_s_imitation_rows_are_the_tiers_run_s_and_its_anchors_reproduce():
     """tiers_push_bc re-ran the push tier's BC and BC -> PPO units of the tiers run (the same
-    units: names, budgets, seeds) on the current expert. Its expert and full-forward rows are the
-    tiers run's push rows run again with the code of that day (tiers on an Intel Xeon,
-    tiers_push_bc on an AMD EPYC, where the final distances differ by up to 9 mm)."""
+    units: names, budgets, seeds) on the current expert (2026-12-22, an AMD EPYC). The tiers run
+    was run again whole on 2026-12-25 (the same kind of CPU), and its BC and BC -> PPO rows are
+    tiers_push_bc's in every figure but the wall time, episode by episode to the last bit: the
+    same demonstrations, clones and fine-tuning. Its expert and full-forward rows are the tiers
+    run's push rows, to the last bit too."""
     redone = {row["policy"]: row for row in _summary("tiers_push_bc")}
     assert set(redone) == {"expert", "forward", "bc", "bc_ppo"}
-    old = {row["policy"]: row for row in _summary("tiers") if row["scenario"] == "push"}
+    tiers = {row["policy"]: row for row in _summary("tiers") if row["scenario"] == "push"}
+    assert _same_cpu(_cpu("tiers_push_bc"), _cpu("tiers"))
     for label in ("bc", "bc_ppo"):
-        assert redone[label]["units"] == old[label]["units"] and redone[label]["seeds"] == old[label]["seeds"]
+        figures = lambda row: {k: v for k, v in row.items() if k != "training_wall_s"}
+        assert figures(redone[label]) == figures(tiers[label]) and redone[label]["seeds"] == [0, 1, 2]
+        for unit in tiers[label]["units"]:
+            assert _episodes("tiers_push_bc", unit) == _episodes("tiers", unit), unit
+            before, again = (json.loads((RESULTS / run / "training" / f"{unit}.json").read_text())
+                             for run in ("tiers_push_bc", "tiers"))
+            assert again["timesteps"] == before["timesteps"], unit
+            if label == "bc":
+                clone = lambda bc: {k: v for k, v in bc.items() if not k.endswith("_s")}
+                assert clone(again["bc"]) == clone(before["bc"]), unit
     assert_anchors_reproduce("tiers_push_bc", "tiers", ("expert", "forward"), 100)
 
 
 def test_the_2m_push_turn_and_approach_run_trains_the_tiers_run_s_units_and_its_anchors_reproduce():
     """tiers_turn_approach_2m trained the tiers run's push_turn and approach PPO units (the same
     unit names and seeds) at 2M steps instead of 500k, and its expert and full-forward rows are
-    the tiers run's, run again (tiers on an Intel Xeon, this run on an AMD EPYC)."""
+    the tiers run's, run again (both on an AMD EPYC since the tiers run's re-run of 2026-12-25:
+    to the last bit)."""
     rows = _summary("tiers_turn_approach_2m")
     assert {(row["scenario"], row["policy"]) for row in rows} == {
         (tier, policy) for tier in ("push_turn", "approach") for policy in ("expert", "forward", "ppo")}
@@ -168,8 +181,8 @@ def test_the_2m_push_turn_and_approach_run_trains_the_tiers_run_s_units_and_its_
 def test_the_push_turn_imitation_run_trains_the_push_tier_s_units_on_push_turn_and_its_anchors_reproduce():
     """tiers_push_turn_bc trained the push tier's BC and BC -> PPO units (the same budgets and
     seeds, tiers_push_bc's) on push_turn. Its expert and full-forward rows are the tiers run's
-    push_turn rows run again (tiers on an Intel Xeon) and tiers_turn_approach_2m's (an AMD EPYC,
-    as this run: to the last bit there)."""
+    push_turn rows run again and tiers_turn_approach_2m's (all three on an AMD EPYC: to the last
+    bit)."""
     rows = {row["policy"]: row for row in _summary("tiers_push_turn_bc")}
     assert set(rows) == {"expert", "forward", "bc", "bc_ppo"}
     assert {(row["scenario"], row["task"]) for row in rows.values()} == {("push_turn", "transport")}
@@ -345,9 +358,9 @@ def test_the_committed_model_replays_its_committed_episodes(tier):
     """Its first two episodes through the evaluation command. On the kind of CPU that wrote the
     run (_written_here): the same success, steps and final goal distance. On another kind the
     episodes can part (last-bit differences that a learned policy's closed loop amplifies: on an
-    AMD EPYC the committed approach model fails an episode it solved on the Intel Xeon that wrote
-    it, docs/results.md#determinism-across-cpus), so there it checks only that the model loads
-    and plays both episodes to an end within the tier's step limit."""
+    AMD EPYC the approach model committed before 2026-12-25 failed an episode it solved on the
+    Intel Xeon that wrote it, docs/results.md#determinism-across-cpus), so there it checks only
+    that the model loads and plays both episodes to an end within the tier's step limit."""
     entry = PICKED[tier]
     run, scenario = entry.get("run", "tiers"), entry.get("scenario", tier)
     folder = TIERS / tier / entry["algo"]

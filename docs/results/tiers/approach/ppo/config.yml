@@ -1,8 +1,8 @@
 algo: ppo
 task: transport
 scenario: approach
-timesteps: 500000
-seed: 1
+timesteps: 2000000
+seed: 2
 wrapper: central
 action_mode: torque
 hyperparams:
