@@ -4,7 +4,8 @@ complete (a row per tier and policy): docs/results/tiers/ (push, push_turn, appr
 full task), docs/results/tiers_push_bc/ (the push tier's BC and BC -> PPO rows re-trained on the
 current expert; they supersede the tiers run's), docs/results/tiers_turn_approach_2m/ (PPO on
 push_turn and approach at 2M steps, beside the tiers run's 500k rows),
-docs/results/tiers_push_turn_bc/ (the push tier's BC and BC -> PPO units on push_turn) and the
+docs/results/tiers_push_turn_bc/ (the push tier's BC and BC -> PPO units on push_turn),
+docs/results/tiers_push_turn_bc_lr/ (that BC -> PPO at PPO's learning rate and clip range) and the
 track tier's runs (the track task on random scenarios): docs/results/tiers_track/,
 tiers_track_sac/, tiers_track_sac_shared/, tiers_track_central/, tiers_track_5m/,
 tiers_track_central_5m/, tiers_track_central_5m_withheld/, tiers_track_bc_ppo_5m/ and
@@ -25,6 +26,7 @@ import re
 import pytest
 import yaml
 
+from baselines.train import load_hyperparams
 from envs.transport.families import DEFAULT_MAX_CYCLES
 from experiments import evaluate
 from experiments.machine import cpu_name, features_text
@@ -52,11 +54,13 @@ def tier_rows() -> list[tuple[str, dict]]:
     """(tier, summary row) of the committed runs; a track-task row is the track tier's (the
     learned rows of every run of TRACK_RUNS). The learned rows of tiers_push_bc replace the
     tiers run's rows of the same tier and policy; those of tiers_turn_approach_2m (another
-    budget) and tiers_push_turn_bc (policies the tiers run trains on push only) come beside them."""
+    budget), tiers_push_turn_bc (policies the tiers run trains on push only) and
+    tiers_push_turn_bc_lr (another setting) come beside them."""
     redone = [row for row in _summary("tiers_push_bc") if row["training_steps"] is not None]
     replaced = {(row["scenario"], row["policy"]) for row in redone}
     kept = [row for row in _summary("tiers") if (row["scenario"], row["policy"]) not in replaced]
-    extra = [row for run in ("tiers_turn_approach_2m", "tiers_push_turn_bc") + TRACK_RUNS[1:] for row in _summary(run)
+    extra = [row for run in ("tiers_turn_approach_2m", "tiers_push_turn_bc", "tiers_push_turn_bc_lr") + TRACK_RUNS[1:]
+             for row in _summary(run)
              if row["training_steps"] is not None]
     rows = kept + redone + _summary("tiers_track") + extra
     return [("track" if row["task"] == "track" else row["scenario"], row) for row in rows]
@@ -196,6 +200,32 @@ def test_the_push_turn_imitation_run_trains_the_push_tier_s_units_on_push_turn_a
         assert clone["scenario"] == "push_turn" and clone["bc"]["demo_steps"] >= 60_000
     for base in ("tiers", "tiers_turn_approach_2m"):
         assert_anchors_reproduce("tiers_push_turn_bc", base, ("expert", "forward"), 100)
+
+
+def test_the_push_turn_bc_ppo_run_at_ppo_s_learning_rate_changes_only_those_two_settings():
+    """tiers_push_turn_bc_lr trained tiers_push_turn_bc's BC -> PPO units (the same seeds,
+    demonstrations and clone, as bc_ppo_lr) with PPO from scratch's learning rate and clip range
+    (tiers_bc_ppo_lr.yml over tiers_bc_ppo.yml: nothing else differs). The clones are that run's
+    to the last bit, and its expert and full-forward rows are the tiers run's (both on an AMD
+    EPYC: to the last bit)."""
+    rows = {row["policy"]: row for row in _summary("tiers_push_turn_bc_lr")}
+    assert set(rows) == {"expert", "forward", "bc_ppo_lr"}
+    before = {row["policy"]: row for row in _summary("tiers_push_turn_bc")}["bc_ppo"]
+    assert rows["bc_ppo_lr"]["units"] == [unit.replace("bc_ppo-", "bc_ppo_lr-") for unit in before["units"]]
+    assert rows["bc_ppo_lr"]["training_steps"] == before["training_steps"] == 2_007_040
+    configs = RESULTS.parents[1] / "experiments" / "configs"
+    lr, recipe = (load_hyperparams("bc_ppo", "transport", "central", configs / name)
+                  for name in ("tiers_bc_ppo_lr.yml", "tiers_bc_ppo.yml"))
+    changed = {key: (recipe["model"][key], lr["model"][key]) for key in lr["model"] if lr["model"][key] != recipe["model"][key]}
+    assert changed == {"learning_rate": (1e-4, 3e-4), "clip_range": (0.1, 0.2)}
+    assert {k: v for k, v in lr.items() if k != "model"} == {k: v for k, v in recipe.items() if k != "model"}
+    for unit in before["units"]:
+        again, first = (json.loads((RESULTS / run / "training" / f"{name}.json").read_text())
+                        for run, name in (("tiers_push_turn_bc_lr", unit.replace("bc_ppo-", "bc_ppo_lr-")),
+                                          ("tiers_push_turn_bc", unit)))
+        clone = lambda bc: {k: v for k, v in bc.items() if not k.endswith("_s")}
+        assert clone(again["bc"]) == clone(first["bc"]) and again["bc"]["demo_steps"] >= 60_000, unit
+    assert_anchors_reproduce("tiers_push_turn_bc_lr", "tiers", ("expert", "forward"), 100)
 
 
 def test_the_separate_track_runs_share_the_track_tier_s_scenarios_and_smc_anchor():
