@@ -1,8 +1,9 @@
 """The committed best model of each task tier (docs/results/tiers/<tier>/<policy>/) loads through
 the evaluation command and replays its committed episodes, and the committed tiers runs are
 complete (a row per tier and policy): docs/results/tiers/ (push, push_turn, approach and the
-full task), docs/results/tiers_push_bc/ (the push tier's BC and BC -> PPO rows re-trained on the
-current expert; they supersede the tiers run's), docs/results/tiers_turn_approach_2m/ (PPO on
+full task; run again whole on 2026-12-25), docs/results/tiers_push_bc/ (the push tier's BC and
+BC -> PPO rows re-trained on the current expert on 2026-12-22; the re-run gives them again, to
+the last bit), docs/results/tiers_turn_approach_2m/ (PPO on
 push_turn and approach at 2M steps, beside the tiers run's 500k rows),
 docs/results/tiers_push_turn_bc/ (the push tier's BC and BC -> PPO units on push_turn),
 docs/results/tiers_push_turn_bc_lr/ (that BC -> PPO at PPO's learning rate and clip range) and the
