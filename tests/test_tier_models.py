@@ -94,6 +94,17 @@ def _episodes(run: str, unit: str) -> list[dict]:
     return sorted(rows, key=lambda row: int(row["seed"]))
 
 
+def _training(run: str, unit: str) -> dict:
+    """A committed run's training record of one unit (its training.json)."""
+    return json.loads((RESULTS / run / "training" / f"{unit}.json").read_text())
+
+
+def _clone_figures(bc: dict) -> dict:
+    """A training record's clone figures (its ``bc`` entry) without the wall times (``*_s``):
+    what is the same to the last bit when the same demonstrations are cloned on the same CPU."""
+    return {k: v for k, v in bc.items() if not k.endswith("_s")}
+
+
 def assert_anchors_reproduce(run: str, base: str, anchors: tuple[str, ...], episodes: int) -> None:
     """The deterministic anchors of ``run`` are ``base``'s, run again: on every scenario of
     ``run``, every episode agrees in its success. When both runs were written on the same kind
@@ -157,12 +168,10 @@ def test_the_push_rerun_s_imitation_rows_are_the_tiers_run_s_and_its_anchors_rep
         assert figures(redone[label]) == figures(tiers[label]) and redone[label]["seeds"] == [0, 1, 2]
         for unit in tiers[label]["units"]:
             assert _episodes("tiers_push_bc", unit) == _episodes("tiers", unit), unit
-            before, again = (json.loads((RESULTS / run / "training" / f"{unit}.json").read_text())
-                             for run in ("tiers_push_bc", "tiers"))
+            before, again = _training("tiers_push_bc", unit), _training("tiers", unit)
             assert again["timesteps"] == before["timesteps"], unit
             if label == "bc":
-                clone = lambda bc: {k: v for k, v in bc.items() if not k.endswith("_s")}
-                assert clone(again["bc"]) == clone(before["bc"]), unit
+                assert _clone_figures(again["bc"]) == _clone_figures(before["bc"]), unit
     assert_anchors_reproduce("tiers_push_bc", "tiers", ("expert", "forward"), 100)
 
 
@@ -197,7 +206,7 @@ def test_the_push_turn_imitation_run_trains_the_push_tier_s_units_on_push_turn_a
         assert rows[label]["seeds"] == push[label]["seeds"] == [0, 1, 2]
     assert rows["bc_ppo"]["training_steps"] == push["bc_ppo"]["training_steps"] == 2_007_040
     for unit in rows["bc"]["units"]:
-        clone = json.loads((RESULTS / "tiers_push_turn_bc" / "training" / f"{unit}.json").read_text())
+        clone = _training("tiers_push_turn_bc", unit)
         assert clone["scenario"] == "push_turn" and clone["bc"]["demo_steps"] >= 60_000
     for base in ("tiers", "tiers_turn_approach_2m"):
         assert_anchors_reproduce("tiers_push_turn_bc", base, ("expert", "forward"), 100)
@@ -221,11 +230,9 @@ def test_the_push_turn_bc_ppo_run_at_ppo_s_learning_rate_changes_only_those_two_
     assert changed == {"learning_rate": (1e-4, 3e-4), "clip_range": (0.1, 0.2)}
     assert {k: v for k, v in lr.items() if k != "model"} == {k: v for k, v in recipe.items() if k != "model"}
     for unit in before["units"]:
-        again, first = (json.loads((RESULTS / run / "training" / f"{name}.json").read_text())
-                        for run, name in (("tiers_push_turn_bc_lr", unit.replace("bc_ppo-", "bc_ppo_lr-")),
-                                          ("tiers_push_turn_bc", unit)))
-        clone = lambda bc: {k: v for k, v in bc.items() if not k.endswith("_s")}
-        assert clone(again["bc"]) == clone(first["bc"]) and again["bc"]["demo_steps"] >= 60_000, unit
+        again = _training("tiers_push_turn_bc_lr", unit.replace("bc_ppo-", "bc_ppo_lr-"))
+        first = _training("tiers_push_turn_bc", unit)
+        assert _clone_figures(again["bc"]) == _clone_figures(first["bc"]) and again["bc"]["demo_steps"] >= 60_000, unit
     assert_anchors_reproduce("tiers_push_turn_bc_lr", "tiers", ("expert", "forward"), 100)
 
 
@@ -274,7 +281,7 @@ def test_the_5m_sac_run_trains_the_shared_sac_run_s_units_longer_in_resumed_sess
     assert rows["sac_shared"]["units"] == before["sac_shared"]["units"] and rows["sac_shared"]["seeds"] == [0, 1, 2]
     assert rows["sac_shared"]["training_steps"] >= 5_000_000 and before["sac_shared"]["training_steps"] == 1_500_000
     for unit in rows["sac_shared"]["units"]:
-        trained = json.loads((RESULTS / "tiers_track_sac_shared_5m" / "training" / f"{unit}.json").read_text())
+        trained = _training("tiers_track_sac_shared_5m", unit)
         sessions = trained["sessions"]
         assert trained["resumed"] and 0 < sessions[0]["start_timesteps"] < 5_000_000
         assert all(a["end_timesteps"] == b["start_timesteps"] for a, b in zip(sessions, sessions[1:])), unit
@@ -329,8 +336,8 @@ def test_the_torque_ablation_clones_the_torque_run_s_demonstrations_and_its_own_
     torque = {row["policy"]: row for row in _summary("tiers_track_torque")}
     assert rows["bc_shared"]["units"] == torque["bc_shared"]["units"]
     for seed in (0, 1, 2):
-        demos = [json.loads((RESULTS / "tiers_track_torque_ablation" / "training" / f"{label}-track-random-s{seed}.json")
-                            .read_text())["bc"]["demo_steps"] for label in ("bc_shared", "bc_shared_reference")]
+        demos = [_training("tiers_track_torque_ablation", f"{label}-track-random-s{seed}")["bc"]["demo_steps"]
+                 for label in ("bc_shared", "bc_shared_reference")]
         assert demos[0] == demos[1], seed
     same_cpu = _same_cpu(_cpu("tiers_track_torque"), _cpu("tiers_track_torque_ablation"))
     for unit in rows["bc_shared"]["units"] + rows["expert"]["units"]:
@@ -356,14 +363,13 @@ def test_a_torque_5m_run_trains_the_torque_run_s_units_longer_and_its_smc_row_is
     assert rows[label]["training_steps"] == 5_001_216 > torque[label]["training_steps"]
     same_cpu = _same_cpu(_cpu("tiers_track_torque"), _cpu(run))
     for unit in rows[label]["units"]:
-        trained = json.loads((RESULTS / run / "training" / f"{unit}.json").read_text())
-        before = json.loads((RESULTS / "tiers_track_torque" / "training" / f"{unit}.json").read_text())
+        trained, before = _training(run, unit), _training("tiers_track_torque", unit)
         assert (trained["action_mode"], trained["task"], trained["wrapper"], trained["timesteps"]) == (
             "torque", "track", "shared", 5_001_216)
         assert ("bc" in trained) == ("bc" in before) == (label == "bc_ppo_shared"), unit
         if "bc" in before and same_cpu:  # the same demonstrations and clone: every figure but the wall times
-            clone = lambda bc: {k: v for k, v in bc.items() if not k.endswith("_s")}
-            assert clone(trained["bc"]) == clone(before["bc"]) and "demo_steps" in clone(before["bc"]), unit
+            assert _clone_figures(trained["bc"]) == _clone_figures(before["bc"]), unit
+            assert "demo_steps" in _clone_figures(before["bc"]), unit
     assert_anchors_reproduce(run, "tiers_track_torque", ("expert",), 20)
 
 
