@@ -3,10 +3,12 @@ the evaluation command and replays its committed episodes, and the committed tie
 complete (a row per tier and policy): docs/results/tiers/ (push, push_turn, approach and the
 full task; run again whole on 2026-12-25), docs/results/tiers_push_bc/ (the push tier's BC and
 BC -> PPO rows re-trained on the current expert on 2026-12-22; the re-run gives them again, to
-the last bit), docs/results/tiers_turn_approach_2m/ (PPO on
-push_turn and approach at 2M steps, beside the tiers run's 500k rows),
-docs/results/tiers_push_turn_bc/ (the push tier's BC and BC -> PPO units on push_turn),
-docs/results/tiers_push_turn_bc_lr/ (that BC -> PPO at PPO's learning rate and clip range) and the
+the last bit), docs/results/tiers_push_4m/ (PPO on push at 4M steps),
+docs/results/tiers_turn_approach_2m/ (PPO on push_turn and approach at 2M steps, beside the
+tiers run's 500k rows), tiers_push_turn_4m/ (PPO on push_turn at 4M), tiers_push_turn_bc/ (the
+push tier's BC and BC -> PPO units on push_turn), tiers_push_turn_bc_lr/ and
+tiers_push_turn_bc_std/ (that BC -> PPO at PPO's learning rate and clip range, and at its
+initial log std) and the
 track tier's runs (the track task on random scenarios): docs/results/tiers_track/,
 tiers_track_sac/, tiers_track_sac_shared/, tiers_track_central/, tiers_track_5m/,
 tiers_track_central_5m/, tiers_track_central_5m_withheld/, tiers_track_bc_ppo_5m/ and
@@ -51,16 +53,22 @@ references wait), BC -> PPO and SAC on the shared wrapper at 5M robot-steps, eac
 with the SMC anchor."""
 
 
+EXTRA_RUNS = ("tiers_push_4m", "tiers_turn_approach_2m", "tiers_push_turn_4m", "tiers_push_turn_bc",
+              "tiers_push_turn_bc_lr", "tiers_push_turn_bc_std")
+"""The runs of their own beside the tiers run on push, push_turn and approach."""
+
+
 def tier_rows() -> list[tuple[str, dict]]:
     """(tier, summary row) of the committed runs; a track-task row is the track tier's (the
     learned rows of every run of TRACK_RUNS). The learned rows of tiers_push_bc replace the
-    tiers run's rows of the same tier and policy; those of tiers_turn_approach_2m (another
-    budget), tiers_push_turn_bc (policies the tiers run trains on push only) and
-    tiers_push_turn_bc_lr (another setting) come beside them."""
+    tiers run's rows of the same tier and policy; those of EXTRA_RUNS come beside them:
+    tiers_push_4m, tiers_turn_approach_2m and tiers_push_turn_4m (other budgets),
+    tiers_push_turn_bc (policies the tiers run trains on push only), tiers_push_turn_bc_lr and
+    tiers_push_turn_bc_std (other settings)."""
     redone = [row for row in _summary("tiers_push_bc") if row["training_steps"] is not None]
     replaced = {(row["scenario"], row["policy"]) for row in redone}
     kept = [row for row in _summary("tiers") if (row["scenario"], row["policy"]) not in replaced]
-    extra = [row for run in ("tiers_turn_approach_2m", "tiers_push_turn_bc", "tiers_push_turn_bc_lr") + TRACK_RUNS[1:]
+    extra = [row for run in EXTRA_RUNS + TRACK_RUNS[1:]
              for row in _summary(run)
              if row["training_steps"] is not None]
     rows = kept + redone + _summary("tiers_track") + extra
@@ -192,6 +200,26 @@ def test_the_2m_push_turn_and_approach_run_trains_the_tiers_run_s_units_and_its_
     assert_anchors_reproduce("tiers_turn_approach_2m", "tiers", ("expert", "forward"), 100)
 
 
+@pytest.mark.parametrize("run, tier, base", [("tiers_push_4m", "push", "tiers"),
+                                             ("tiers_push_turn_4m", "push_turn", "tiers_turn_approach_2m")])
+def test_a_4m_run_trains_the_2m_units_twice_as_long_and_its_anchors_reproduce(run, tier, base):
+    """tiers_push_4m and tiers_push_turn_4m trained the PPO units of ``tier`` that ``base`` trained
+    at 2M steps (the same unit names, seeds and hyperparameters; on push_turn the tiers run's
+    units too, at 500k) at 4M, and their expert and full-forward rows are the tiers run's, run
+    again (all on an AMD EPYC: to the last bit)."""
+    rows = {row["policy"]: row for row in _summary(run)}
+    assert set(rows) == {"expert", "forward", "ppo"}
+    assert {(row["scenario"], row["task"]) for row in rows.values()} == {(tier, "transport")}
+    (before,) = [row for row in _summary(base) if row["policy"] == "ppo" and row["scenario"] == tier]
+    assert rows["ppo"]["units"] == before["units"] and rows["ppo"]["seeds"] == before["seeds"] == [0, 1, 2]
+    assert rows["ppo"]["training_steps"] >= 4_000_000 and 2_000_000 <= before["training_steps"] < 2_100_000
+    same = ("algo", "wrapper", "scenario", "action_mode", "seed")
+    for unit in before["units"]:
+        again, first = _training(run, unit), _training(base, unit)
+        assert {k: again[k] for k in same} == {k: first[k] for k in same}, unit
+    assert_anchors_reproduce(run, "tiers", ("expert", "forward"), 100)
+
+
 def test_the_push_turn_imitation_run_trains_the_push_tier_s_units_on_push_turn_and_its_anchors_reproduce():
     """tiers_push_turn_bc trained the push tier's BC and BC -> PPO units (the same budgets and
     seeds, tiers_push_bc's) on push_turn. Its expert and full-forward rows are the tiers run's
@@ -212,28 +240,45 @@ def test_the_push_turn_imitation_run_trains_the_push_tier_s_units_on_push_turn_a
         assert_anchors_reproduce("tiers_push_turn_bc", base, ("expert", "forward"), 100)
 
 
-def test_the_push_turn_bc_ppo_run_at_ppo_s_learning_rate_changes_only_those_two_settings():
-    """tiers_push_turn_bc_lr trained tiers_push_turn_bc's BC -> PPO units (the same seeds,
-    demonstrations and clone, as bc_ppo_lr) with PPO from scratch's learning rate and clip range
-    (tiers_bc_ppo_lr.yml over tiers_bc_ppo.yml: nothing else differs). The clones are that run's
-    to the last bit, and its expert and full-forward rows are the tiers run's (both on an AMD
-    EPYC: to the last bit)."""
-    rows = {row["policy"]: row for row in _summary("tiers_push_turn_bc_lr")}
-    assert set(rows) == {"expert", "forward", "bc_ppo_lr"}
+def _flat(mapping: dict, prefix: str = "") -> dict:
+    """A nested mapping's leaves by dotted key (``model.policy_kwargs.log_std_init``)."""
+    out = {}
+    for key, value in mapping.items():
+        if isinstance(value, dict):
+            out.update(_flat(value, f"{prefix}{key}."))
+        else:
+            out[f"{prefix}{key}"] = value
+    return out
+
+
+@pytest.mark.parametrize("run, label, hyperparams, changed", [
+    ("tiers_push_turn_bc_lr", "bc_ppo_lr", "tiers_bc_ppo_lr.yml",
+     {"model.learning_rate": (1e-4, 3e-4), "model.clip_range": (0.1, 0.2)}),
+    ("tiers_push_turn_bc_std", "bc_ppo_std", "tiers_bc_ppo_std.yml",
+     {"model.policy_kwargs.log_std_init": (-1.5, -0.5)}),
+])
+def test_a_push_turn_bc_ppo_variant_changes_only_its_settings_and_keeps_the_clone(run, label, hyperparams, changed):
+    """tiers_push_turn_bc_lr (PPO from scratch's learning rate and clip range) and
+    tiers_push_turn_bc_std (its initial log std) trained tiers_push_turn_bc's BC -> PPO units
+    (the same seeds, demonstrations and clone, labelled ``label``) with hyperparameters that
+    differ from the recipe, tiers_bc_ppo.yml, in ``changed`` alone. BC fits the action mean, so
+    the clones are that run's to the last bit, and the expert and full-forward rows are the
+    tiers run's (all on an AMD EPYC: to the last bit)."""
+    rows = {row["policy"]: row for row in _summary(run)}
+    assert set(rows) == {"expert", "forward", label}
     before = {row["policy"]: row for row in _summary("tiers_push_turn_bc")}["bc_ppo"]
-    assert rows["bc_ppo_lr"]["units"] == [unit.replace("bc_ppo-", "bc_ppo_lr-") for unit in before["units"]]
-    assert rows["bc_ppo_lr"]["training_steps"] == before["training_steps"] == 2_007_040
+    assert rows[label]["units"] == [unit.replace("bc_ppo-", f"{label}-") for unit in before["units"]]
+    assert rows[label]["training_steps"] == before["training_steps"] == 2_007_040
     configs = RESULTS.parents[1] / "experiments" / "configs"
-    lr, recipe = (load_hyperparams("bc_ppo", "transport", "central", configs / name)
-                  for name in ("tiers_bc_ppo_lr.yml", "tiers_bc_ppo.yml"))
-    changed = {key: (recipe["model"][key], lr["model"][key]) for key in lr["model"] if lr["model"][key] != recipe["model"][key]}
-    assert changed == {"learning_rate": (1e-4, 3e-4), "clip_range": (0.1, 0.2)}
-    assert {k: v for k, v in lr.items() if k != "model"} == {k: v for k, v in recipe.items() if k != "model"}
+    variant, recipe = (_flat(load_hyperparams("bc_ppo", "transport", "central", configs / name))
+                       for name in (hyperparams, "tiers_bc_ppo.yml"))
+    assert set(variant) == set(recipe)
+    assert {key: (recipe[key], variant[key]) for key in variant if variant[key] != recipe[key]} == changed
     for unit in before["units"]:
-        again = _training("tiers_push_turn_bc_lr", unit.replace("bc_ppo-", "bc_ppo_lr-"))
+        again = _training(run, unit.replace("bc_ppo-", f"{label}-"))
         first = _training("tiers_push_turn_bc", unit)
         assert _clone_figures(again["bc"]) == _clone_figures(first["bc"]) and again["bc"]["demo_steps"] >= 60_000, unit
-    assert_anchors_reproduce("tiers_push_turn_bc_lr", "tiers", ("expert", "forward"), 100)
+    assert_anchors_reproduce(run, "tiers", ("expert", "forward"), 100)
 
 
 def test_the_separate_track_runs_share_the_track_tier_s_scenarios_and_smc_anchor():

@@ -1,8 +1,8 @@
 algo: ppo
 task: transport
 scenario: push_turn
-timesteps: 2000000
-seed: 0
+timesteps: 4000000
+seed: 2
 wrapper: central
 action_mode: torque
 hyperparams:
