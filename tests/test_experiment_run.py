@@ -457,6 +457,14 @@ def test_shipped_configs_are_valid():
             assert row.hyperparams == like.hyperparams and row.budget("push_turn") == 2 * like.budget("push_turn") == 4_000_000
         else:
             assert row.hyperparams != like.hyperparams and row.budget("push_turn") == like.budget("push_turn")
+    # tiers_push_turn_bc_std_4m: tiers_push_turn_bc_std's row at twice its budget, the rest as its
+    std = runner.load_config(REPO / "experiments" / "configs" / "tiers_push_turn_bc_std.yaml")
+    std_4m = runner.load_config(REPO / "experiments" / "configs" / "tiers_push_turn_bc_std_4m.yaml")
+    assert std_4m.policies[:2] == std.policies[:2] and std_4m.scenarios == std.scenarios
+    assert (std_4m.action_mode, std_4m.tasks, std_4m.training_seeds) == (std.action_mode, std.tasks, std.training_seeds)
+    (row, like) = std_4m.policies[2], std.policies[2]
+    assert (row.name, row.label, row.wrapper, row.hyperparams) == (like.name, like.label, like.wrapper, like.hyperparams)
+    assert row.budget("push_turn") == 2 * like.budget("push_turn") == 4_000_000
     # tiers_push_4m: tiers.yaml's push PPO at twice its budget, with the push tier's anchors
     push_4m = runner.load_config(REPO / "experiments" / "configs" / "tiers_push_4m.yaml")
     assert push_4m.scenarios == tiers.scenarios[:1] and [p.label for p in push_4m.policies] == ["expert", "forward", "ppo"]

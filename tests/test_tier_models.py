@@ -8,7 +8,7 @@ docs/results/tiers_turn_approach_2m/ (PPO on push_turn and approach at 2M steps,
 tiers run's 500k rows), tiers_push_turn_4m/ (PPO on push_turn at 4M), tiers_push_turn_bc/ (the
 push tier's BC and BC -> PPO units on push_turn), tiers_push_turn_bc_lr/ and
 tiers_push_turn_bc_std/ (that BC -> PPO at PPO's learning rate and clip range, and at its
-initial log std) and the
+initial log std), tiers_push_turn_bc_std_4m/ (the last at 4M) and the
 track tier's runs (the track task on random scenarios): docs/results/tiers_track/,
 tiers_track_sac/, tiers_track_sac_shared/, tiers_track_central/, tiers_track_5m/,
 tiers_track_central_5m/, tiers_track_central_5m_withheld/, tiers_track_bc_ppo_5m/ and
@@ -54,7 +54,7 @@ with the SMC anchor."""
 
 
 EXTRA_RUNS = ("tiers_push_4m", "tiers_turn_approach_2m", "tiers_push_turn_4m", "tiers_push_turn_bc",
-              "tiers_push_turn_bc_lr", "tiers_push_turn_bc_std")
+              "tiers_push_turn_bc_lr", "tiers_push_turn_bc_std", "tiers_push_turn_bc_std_4m")
 """The runs of their own beside the tiers run on push, push_turn and approach."""
 
 
@@ -64,7 +64,7 @@ def tier_rows() -> list[tuple[str, dict]]:
     tiers run's rows of the same tier and policy; those of EXTRA_RUNS come beside them:
     tiers_push_4m, tiers_turn_approach_2m and tiers_push_turn_4m (other budgets),
     tiers_push_turn_bc (policies the tiers run trains on push only), tiers_push_turn_bc_lr and
-    tiers_push_turn_bc_std (other settings)."""
+    tiers_push_turn_bc_std (other settings), tiers_push_turn_bc_std_4m (the last at 4M)."""
     redone = [row for row in _summary("tiers_push_bc") if row["training_steps"] is not None]
     replaced = {(row["scenario"], row["policy"]) for row in redone}
     kept = [row for row in _summary("tiers") if (row["scenario"], row["policy"]) not in replaced]
@@ -278,6 +278,26 @@ def test_a_push_turn_bc_ppo_variant_changes_only_its_settings_and_keeps_the_clon
         again = _training(run, unit.replace("bc_ppo-", f"{label}-"))
         first = _training("tiers_push_turn_bc", unit)
         assert _clone_figures(again["bc"]) == _clone_figures(first["bc"]) and again["bc"]["demo_steps"] >= 60_000, unit
+    assert_anchors_reproduce(run, "tiers", ("expert", "forward"), 100)
+
+
+def test_the_4m_bc_ppo_run_trains_the_exploration_run_s_units_twice_as_long_from_the_same_clones():
+    """tiers_push_turn_bc_std_4m trained tiers_push_turn_bc_std's BC -> PPO units (the same unit
+    names, seeds and hyperparameters file) at 4M PPO steps instead of 2M, from the same
+    demonstrations and clones (to the last bit), and its expert and full-forward rows are the
+    tiers run's (all on an AMD EPYC: to the last bit)."""
+    run, base = "tiers_push_turn_bc_std_4m", "tiers_push_turn_bc_std"
+    configs = [yaml.safe_load((RESULTS / name / "config.yml").read_text()) for name in (run, base)]
+    assert [[p["hyperparams"] for p in c["policies"] if p["label"] == "bc_ppo_std"] for c in configs] == [
+        ["experiments/configs/tiers_bc_ppo_std.yml"]] * 2
+    rows = {row["policy"]: row for row in _summary(run)}
+    assert set(rows) == {"expert", "forward", "bc_ppo_std"}
+    before = {row["policy"]: row for row in _summary(base)}["bc_ppo_std"]
+    assert rows["bc_ppo_std"]["units"] == before["units"] and rows["bc_ppo_std"]["seeds"] == [0, 1, 2]
+    assert rows["bc_ppo_std"]["training_steps"] >= 4_000_000 and before["training_steps"] == 2_007_040
+    for unit in before["units"]:
+        again, first = _training(run, unit), _training(base, unit)
+        assert _clone_figures(again["bc"]) == _clone_figures(first["bc"]), unit
     assert_anchors_reproduce(run, "tiers", ("expert", "forward"), 100)
 
 
