@@ -442,37 +442,24 @@ def test_shipped_configs_are_valid():
         assert (row.name, row.wrapper, row.hyperparams, row.budget("push_turn")) == (
             like.name, like.wrapper, like.hyperparams, like.budget("push"))
     assert (turn_bc.action_mode, turn_bc.tasks, turn_bc.training_seeds) == (tiers.action_mode, tiers.tasks, (0, 1, 2))
-    # its BC -> PPO again with another hyperparameters file (tests/test_tier_models.py checks
-    # what the files change), and tiers_turn_approach_2m's push_turn PPO at 4M: the rest as theirs
-    for name, label, like in (("tiers_push_turn_bc_lr", "bc_ppo_lr", turn_bc.policies[3]),
-                              ("tiers_push_turn_bc_std", "bc_ppo_std", turn_bc.policies[3]),
-                              ("tiers_push_turn_4m", "ppo", turn.policies[2])):
+    # runs of their own that vary one learned row of these (tiers_push_turn_bc_std included),
+    # each on one tier with the tiers run's anchors: another hyperparameters file at the same
+    # budget (tests/test_tier_models.py checks what the files change), or the same one at twice it
+    std = runner.load_config(REPO / "experiments" / "configs" / "tiers_push_turn_bc_std.yaml")
+    for name, tier, label, like, factor in (("tiers_push_turn_bc_lr", "push_turn", "bc_ppo_lr", turn_bc.policies[3], 1),
+                                            ("tiers_push_turn_bc_std", "push_turn", "bc_ppo_std", turn_bc.policies[3], 1),
+                                            ("tiers_push_turn_bc_std_4m", "push_turn", "bc_ppo_std", std.policies[2], 2),
+                                            ("tiers_push_turn_4m", "push_turn", "ppo", turn.policies[2], 2),
+                                            ("tiers_push_4m", "push", "ppo", same["ppo"], 2)):
         variant = runner.load_config(REPO / "experiments" / "configs" / f"{name}.yaml")
-        assert variant.scenarios == turn_bc.scenarios and [p.label for p in variant.policies] == ["expert", "forward", label]
+        assert variant.scenarios == tuple(s for s in tiers.scenarios if s.label == tier), name
+        assert [p.label for p in variant.policies] == ["expert", "forward", label]
         assert all(same[p.label] == p for p in variant.policies[:2])
         assert (variant.action_mode, variant.tasks, variant.training_seeds) == (tiers.action_mode, tiers.tasks, (0, 1, 2))
         row = variant.policies[2]
         assert (row.name, row.wrapper) == (like.name, like.wrapper), name
-        if label == "ppo":
-            assert row.hyperparams == like.hyperparams and row.budget("push_turn") == 2 * like.budget("push_turn") == 4_000_000
-        else:
-            assert row.hyperparams != like.hyperparams and row.budget("push_turn") == like.budget("push_turn")
-    # tiers_push_turn_bc_std_4m: tiers_push_turn_bc_std's row at twice its budget, the rest as its
-    std = runner.load_config(REPO / "experiments" / "configs" / "tiers_push_turn_bc_std.yaml")
-    std_4m = runner.load_config(REPO / "experiments" / "configs" / "tiers_push_turn_bc_std_4m.yaml")
-    assert std_4m.policies[:2] == std.policies[:2] and std_4m.scenarios == std.scenarios
-    assert (std_4m.action_mode, std_4m.tasks, std_4m.training_seeds) == (std.action_mode, std.tasks, std.training_seeds)
-    (row, like) = std_4m.policies[2], std.policies[2]
-    assert (row.name, row.label, row.wrapper, row.hyperparams) == (like.name, like.label, like.wrapper, like.hyperparams)
-    assert row.budget("push_turn") == 2 * like.budget("push_turn") == 4_000_000
-    # tiers_push_4m: tiers.yaml's push PPO at twice its budget, with the push tier's anchors
-    push_4m = runner.load_config(REPO / "experiments" / "configs" / "tiers_push_4m.yaml")
-    assert push_4m.scenarios == tiers.scenarios[:1] and [p.label for p in push_4m.policies] == ["expert", "forward", "ppo"]
-    assert all(same[p.label] == p for p in push_4m.policies[:2])
-    assert (push_4m.action_mode, push_4m.tasks, push_4m.training_seeds) == (tiers.action_mode, tiers.tasks, (0, 1, 2))
-    row = push_4m.policies[2]
-    assert (row.name, row.wrapper, row.hyperparams) == (same["ppo"].name, same["ppo"].wrapper, same["ppo"].hyperparams)
-    assert row.budget("push") == 2 * same["ppo"].budget("push") == 4_000_000
+        assert (row.hyperparams == like.hyperparams) == (factor == 2), name
+        assert row.budget(tier) == factor * like.budget(tier) == factor * 2_000_000, name
     track = runner.load_config(REPO / "experiments" / "configs" / "tiers_track.yaml")
     assert track.tasks == ("track",) and track.action_mode == "velocity" and track.training_seeds == (0, 1, 2)
     assert [s.label for s in track.scenarios] == ["random"] and track.scenarios[0].seeds == tuple(range(20))

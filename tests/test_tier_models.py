@@ -200,23 +200,33 @@ def test_the_2m_push_turn_and_approach_run_trains_the_tiers_run_s_units_and_its_
     assert_anchors_reproduce("tiers_turn_approach_2m", "tiers", ("expert", "forward"), 100)
 
 
-@pytest.mark.parametrize("run, tier, base", [("tiers_push_4m", "push", "tiers"),
-                                             ("tiers_push_turn_4m", "push_turn", "tiers_turn_approach_2m")])
-def test_a_4m_run_trains_the_2m_units_twice_as_long_and_its_anchors_reproduce(run, tier, base):
-    """tiers_push_4m and tiers_push_turn_4m trained the PPO units of ``tier`` that ``base`` trained
-    at 2M steps (the same unit names, seeds and hyperparameters; on push_turn the tiers run's
-    units too, at 500k) at 4M, and their expert and full-forward rows are the tiers run's, run
-    again (all on an AMD EPYC: to the last bit)."""
+@pytest.mark.parametrize("run, tier, label, base", [
+    ("tiers_push_4m", "push", "ppo", "tiers"),
+    ("tiers_push_turn_4m", "push_turn", "ppo", "tiers_turn_approach_2m"),
+    ("tiers_push_turn_bc_std_4m", "push_turn", "bc_ppo_std", "tiers_push_turn_bc_std"),
+])
+def test_a_4m_run_trains_the_2m_units_twice_as_long_and_its_anchors_reproduce(run, tier, label, base):
+    """tiers_push_4m, tiers_push_turn_4m and tiers_push_turn_bc_std_4m trained the ``label`` units
+    of ``tier`` that ``base`` trained at 2M steps (the same unit names, seeds and hyperparameters
+    file; on push_turn the PPO units are the tiers run's too, at 500k) at 4M, a BC -> PPO from
+    the same demonstrations and clones (to the last bit), and their expert and full-forward rows
+    are the tiers run's, run again (all on an AMD EPYC: to the last bit)."""
+    configs = [yaml.safe_load((RESULTS / name / "config.yml").read_text()) for name in (run, base)]
+    files = [[p["hyperparams"] for p in c["policies"] if p["label"] == label] for c in configs]
+    assert files[0] == files[1] and len(files[0]) == 1 and files[0][0].startswith("experiments/configs/")
     rows = {row["policy"]: row for row in _summary(run)}
-    assert set(rows) == {"expert", "forward", "ppo"}
+    assert set(rows) == {"expert", "forward", label}
     assert {(row["scenario"], row["task"]) for row in rows.values()} == {(tier, "transport")}
-    (before,) = [row for row in _summary(base) if row["policy"] == "ppo" and row["scenario"] == tier]
-    assert rows["ppo"]["units"] == before["units"] and rows["ppo"]["seeds"] == before["seeds"] == [0, 1, 2]
-    assert rows["ppo"]["training_steps"] >= 4_000_000 and 2_000_000 <= before["training_steps"] < 2_100_000
+    (before,) = [row for row in _summary(base) if row["policy"] == label and row["scenario"] == tier]
+    assert rows[label]["units"] == before["units"] and rows[label]["seeds"] == before["seeds"] == [0, 1, 2]
+    assert rows[label]["training_steps"] >= 4_000_000 and before["training_steps"] == 2_007_040
     same = ("algo", "wrapper", "scenario", "action_mode", "seed")
     for unit in before["units"]:
         again, first = _training(run, unit), _training(base, unit)
         assert {k: again[k] for k in same} == {k: first[k] for k in same}, unit
+        assert ("bc" in again) == ("bc" in first) == (label == "bc_ppo_std"), unit
+        if "bc" in first:
+            assert _clone_figures(again["bc"]) == _clone_figures(first["bc"]), unit
     assert_anchors_reproduce(run, "tiers", ("expert", "forward"), 100)
 
 
@@ -278,26 +288,6 @@ def test_a_push_turn_bc_ppo_variant_changes_only_its_settings_and_keeps_the_clon
         again = _training(run, unit.replace("bc_ppo-", f"{label}-"))
         first = _training("tiers_push_turn_bc", unit)
         assert _clone_figures(again["bc"]) == _clone_figures(first["bc"]) and again["bc"]["demo_steps"] >= 60_000, unit
-    assert_anchors_reproduce(run, "tiers", ("expert", "forward"), 100)
-
-
-def test_the_4m_bc_ppo_run_trains_the_exploration_run_s_units_twice_as_long_from_the_same_clones():
-    """tiers_push_turn_bc_std_4m trained tiers_push_turn_bc_std's BC -> PPO units (the same unit
-    names, seeds and hyperparameters file) at 4M PPO steps instead of 2M, from the same
-    demonstrations and clones (to the last bit), and its expert and full-forward rows are the
-    tiers run's (all on an AMD EPYC: to the last bit)."""
-    run, base = "tiers_push_turn_bc_std_4m", "tiers_push_turn_bc_std"
-    configs = [yaml.safe_load((RESULTS / name / "config.yml").read_text()) for name in (run, base)]
-    assert [[p["hyperparams"] for p in c["policies"] if p["label"] == "bc_ppo_std"] for c in configs] == [
-        ["experiments/configs/tiers_bc_ppo_std.yml"]] * 2
-    rows = {row["policy"]: row for row in _summary(run)}
-    assert set(rows) == {"expert", "forward", "bc_ppo_std"}
-    before = {row["policy"]: row for row in _summary(base)}["bc_ppo_std"]
-    assert rows["bc_ppo_std"]["units"] == before["units"] and rows["bc_ppo_std"]["seeds"] == [0, 1, 2]
-    assert rows["bc_ppo_std"]["training_steps"] >= 4_000_000 and before["training_steps"] == 2_007_040
-    for unit in before["units"]:
-        again, first = _training(run, unit), _training(base, unit)
-        assert _clone_figures(again["bc"]) == _clone_figures(first["bc"]), unit
     assert_anchors_reproduce(run, "tiers", ("expert", "forward"), 100)
 
 
